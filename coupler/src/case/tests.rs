@@ -1,0 +1,122 @@
+//! Malformed cases must be refused with a message naming the key and the fix.
+
+use super::*;
+use std::path::Path;
+
+const GOOD: &str = r#"
+[case]
+name = "t"
+[run]
+end_time = 0.01
+coupling_interval = 0.001
+[coupling]
+drag = "gidaspow"
+[coupling.grid]
+origin = [0.0, 0.0, 0.0]
+spacing = [0.004, 0.004, 0.004]
+cells = [3, 3, 5]
+[gas]
+density = 10.0
+viscosity = 1.5e-3
+[gas.boundaries]
+xmin = { type = "wall" }
+xmax = { type = "wall" }
+ymin = { type = "wall" }
+ymax = { type = "wall" }
+zmin = { type = "velocity-inlet", superficial_velocity = 0.01 }
+zmax = { type = "pressure-outlet", pressure = 0.0 }
+[dem]
+dt = 1e-5
+domain_min = [0.0, 0.0, 0.0]
+domain_max = [0.012, 0.012, 0.02]
+particle = { radius = 5e-4, density = 2000.0, young = 5e6, poisson = 0.3 }
+particle_particle = { restitution = 0.5, friction = 0.3 }
+particle_wall = { restitution = 0.5, friction = 0.3 }
+[[dem.walls]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 2.0]
+[[dem.insert]]
+kind = "box-lattice"
+min = [0.0, 0.0, 0.0]
+max = [0.012, 0.012, 0.01]
+count = 100
+"#;
+
+fn parse_str(text: &str) -> Result<Case, CaseError> {
+    parse(text, Path::new("case.toml"))
+}
+
+fn message(text: &str) -> String {
+    parse_str(text).expect_err("case must be refused").to_string()
+}
+
+#[test]
+fn good_case_parses_with_derived_values() {
+    let c = parse_str(GOOD).unwrap();
+    assert_eq!(c.run.steps, 10);
+    assert_eq!(c.dem.substeps, 100);
+    assert_eq!(c.dem.walls[0].normal, [0.0, 0.0, 1.0]);
+    assert_eq!(c.coupling.as_ref().unwrap().drag, DragLaw::Gidaspow);
+    assert_eq!(c.gas.as_ref().unwrap().inlet().unwrap().0, 4);
+}
+
+#[test]
+fn missing_key_is_named() {
+    let m = message(&GOOD.replace("density = 10.0\n", ""));
+    assert!(m.contains("key `gas.density` is missing"), "{m}");
+}
+
+#[test]
+fn wrong_type_is_named() {
+    let m = message(&GOOD.replace("viscosity = 1.5e-3", "viscosity = \"thin\""));
+    assert!(m.contains("viscosity") && m.contains("invalid type"), "{m}");
+}
+
+#[test]
+fn negative_density_is_refused() {
+    let m = message(&GOOD.replace("density = 2000.0", "density = -2000.0"));
+    assert!(m.contains("key `dem.particle.density` = -2000: a number > 0 in kg/m³"), "{m}");
+}
+
+#[test]
+fn dem_step_must_divide_fluid_step() {
+    let m = message(&GOOD.replace("dt = 1e-5", "dt = 3e-5"));
+    assert!(m.contains("key `dem.dt` = 0.00003") && m.contains("divides run.coupling_interval"), "{m}");
+}
+
+#[test]
+fn unknown_key_is_refused_with_the_allowed_ones() {
+    let m = message(&GOOD.replace("viscosity = 1.5e-3", "viscosity = 1.5e-3\nviscosty = 1.0"));
+    assert!(m.contains("unknown field `viscosty`") && m.contains("expected one of"), "{m}");
+}
+
+#[test]
+fn unknown_choice_lists_the_allowed_values() {
+    let m = message(&GOOD.replace("\"gidaspow\"", "\"ergun\""));
+    assert!(m.contains("key `coupling.drag` = \"ergun\": one of \"schiller-naumann\", \"di-felice\", \"gidaspow\""), "{m}");
+}
+
+#[test]
+fn all_errors_are_reported_at_once() {
+    let bad = GOOD.replace("density = 10.0\n", "").replace("friction = 0.3 }\nparticle_wall", "friction = -1.0 }\nparticle_wall");
+    let err = parse_str(&bad).unwrap_err();
+    let keys: Vec<_> = err.key_errors().iter().map(|k| k.key.as_str()).collect();
+    assert!(keys.contains(&"gas.density") && keys.contains(&"dem.particle_particle.friction"), "{keys:?}");
+}
+
+#[test]
+fn grid_must_cover_the_dem_domain() {
+    let m = message(&GOOD.replace("domain_max = [0.012, 0.012, 0.02]", "domain_max = [0.012, 0.012, 0.05]"));
+    assert!(m.contains("inside the coupling grid"), "{m}");
+}
+
+#[test]
+fn schedule_values() {
+    let r = Schedule::Ramp { from: 1.0, to: 3.0, t_start: 1.0, t_end: 2.0 };
+    assert_eq!(r.value(0.0), 1.0);
+    assert_eq!(r.value(1.5), 2.0);
+    assert_eq!(r.value(5.0), 3.0);
+    let s = Schedule::Steps { times: vec![0.0, 1.0], values: vec![5.0, 7.0] };
+    assert_eq!(s.value(0.5), 5.0);
+    assert_eq!(s.value(1.0), 7.0);
+}

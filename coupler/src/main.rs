@@ -1,0 +1,78 @@
+//! `coupler`: the Augur supervisor. Thin: parses the command line, sets up
+//! logging, and hands over to `coupler::supervisor`.
+
+use clap::{Parser, Subcommand};
+use coupler::{case, exit, supervisor};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "coupler", version, about = "Run Augur CFD-DEM cases: launches dem-node and gas-node and couples them")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run a case: check it, launch the nodes, couple them, verify, write the output folder.
+    Run {
+        /// The case file (cases/<name>/case.toml).
+        case: PathBuf,
+        /// Output folder (default: out/<case name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Check a case file and print what it would run, without starting anything.
+    Check { case: PathBuf },
+}
+
+fn main() {
+    let code = match Cli::try_parse() {
+        Err(e) => {
+            let _ = e.print();
+            if e.use_stderr() { exit::USAGE } else { exit::OK }
+        }
+        Ok(cli) => {
+            init_logging();
+            match cli.cmd {
+                Cmd::Run { case, out, quiet } => match supervisor::run(&supervisor::RunOptions { case_path: case, out_dir: out, progress: !quiet }) {
+                    Ok(o) => {
+                        println!("output in {}", o.out_dir.display());
+                        exit::OK
+                    }
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        e.exit_code()
+                    }
+                },
+                Cmd::Check { case } => match case::load(&case) {
+                    Ok(c) => {
+                        println!(
+                            "{}: ok ({} coupling steps of {} s, {} DEM sub-steps each, {} particles{})",
+                            c.name,
+                            c.run.steps,
+                            c.run.coupling_interval,
+                            c.dem.substeps,
+                            c.dem.particle_count(),
+                            c.coupling.as_ref().map(|g| format!(", {} gas cells", g.grid.n_cells())).unwrap_or_else(|| ", DEM only".into())
+                        );
+                        exit::OK
+                    }
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        exit::USAGE
+                    }
+                },
+            }
+        }
+    };
+    std::process::exit(code);
+}
+
+fn init_logging() {
+    let filter = tracing_subscriber::EnvFilter::try_from_env("AUGUR_LOG").unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
+    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).with_target(false).init();
+}

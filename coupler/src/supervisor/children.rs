@@ -1,0 +1,166 @@
+//! The node processes of a run: spawned with their logs in the output folder,
+//! watched with `waitpid` (a zombie would look alive to iceoryx2), and always
+//! reaped: SIGTERM first so they release their shared memory, SIGKILL after a
+//! grace period. Dropping [`Children`] stops whatever still runs.
+
+use crate::protocol::Role;
+use std::fs::File;
+use std::os::unix::process::{CommandExt, ExitStatusExt};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+/// How long a node gets between SIGTERM and SIGKILL.
+const GRACE: Duration = Duration::from_millis(800);
+
+pub struct Node {
+    pub role: Role,
+    child: Child,
+    exited: Option<ExitStatus>,
+    pub log: PathBuf,
+}
+
+#[derive(Default)]
+pub struct Children {
+    nodes: Vec<Node>,
+}
+
+/// Where the node binaries are: `AUGUR_BIN_DIR`, else beside this executable.
+pub fn bin_dir() -> PathBuf {
+    if let Some(d) = std::env::var_os("AUGUR_BIN_DIR") {
+        return PathBuf::from(d);
+    }
+    std::env::current_exe()
+        .ok()
+        .and_then(|p| p.parent().map(Path::to_path_buf))
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
+pub fn binary(role: Role) -> PathBuf {
+    bin_dir().join(role.name())
+}
+
+impl Children {
+    /// Start `role` with `args`, stdout and stderr appended to `<out>/<role>.log`.
+    pub fn spawn(&mut self, role: Role, args: &[String], out: &Path) -> std::io::Result<()> {
+        let exe = binary(role);
+        if !exe.is_file() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                format!("{} not found; build all three binaries with `cargo build --release` (or set AUGUR_BIN_DIR)", exe.display()),
+            ));
+        }
+        let log = out.join(format!("{}.log", role.name()));
+        let f = File::create(&log)?;
+        let child = Command::new(&exe)
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(f.try_clone()?)
+            .stderr(f)
+            // Own process group: a Ctrl-C on the terminal reaches the coupler,
+            // which then shuts the nodes down in order.
+            .process_group(0)
+            .spawn()?;
+        self.nodes.push(Node { role, child, exited: None, log });
+        Ok(())
+    }
+
+    pub fn pid(&self, role: Role) -> Option<u32> {
+        self.nodes.iter().find(|n| n.role == role).map(|n| n.child.id())
+    }
+
+    /// Whether `role` still runs (roles that were never started count as alive).
+    pub fn alive(&mut self, role: Role) -> bool {
+        match self.nodes.iter_mut().find(|n| n.role == role) {
+            None => true,
+            Some(n) => {
+                if n.exited.is_none() {
+                    n.exited = n.child.try_wait().ok().flatten();
+                }
+                n.exited.is_none()
+            }
+        }
+    }
+
+    /// The first node that has exited, with a description of how.
+    pub fn first_dead(&mut self) -> Option<(Role, String)> {
+        let roles: Vec<Role> = self.nodes.iter().map(|n| n.role).collect();
+        for r in roles {
+            if !self.alive(r) {
+                return Some((r, self.describe(r)));
+            }
+        }
+        None
+    }
+
+    /// "exited with code 3" / "killed by signal 9 (SIGKILL)".
+    pub fn describe(&self, role: Role) -> String {
+        let Some(n) = self.nodes.iter().find(|n| n.role == role) else { return "not started".into() };
+        match n.exited {
+            None => "still running".into(),
+            Some(s) => describe_status(s),
+        }
+    }
+
+    pub fn log_of(&self, role: Role) -> Option<&Path> {
+        self.nodes.iter().find(|n| n.role == role).map(|n| n.log.as_path())
+    }
+
+    /// Wait up to `timeout` for every node to exit on its own; true if all did.
+    pub fn wait_all(&mut self, timeout: Duration) -> bool {
+        let t0 = Instant::now();
+        loop {
+            let roles: Vec<Role> = self.nodes.iter().map(|n| n.role).collect();
+            if roles.iter().all(|&r| !self.alive(r)) {
+                return true;
+            }
+            if t0.elapsed() > timeout {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    /// SIGTERM every live node, SIGKILL what is left after the grace period, reap all.
+    pub fn stop_all(&mut self) {
+        for n in &mut self.nodes {
+            if n.exited.is_none() && n.child.try_wait().ok().flatten().is_none() {
+                // SAFETY: kill(2) on our own child's pid.
+                unsafe {
+                    libc::kill(n.child.id() as i32, libc::SIGTERM);
+                }
+            }
+        }
+        if !self.wait_all(GRACE) {
+            for n in &mut self.nodes {
+                if n.exited.is_none() {
+                    let _ = n.child.kill();
+                    n.exited = n.child.wait().ok();
+                }
+            }
+        }
+    }
+}
+
+impl Drop for Children {
+    fn drop(&mut self) {
+        self.stop_all();
+    }
+}
+
+pub fn describe_status(s: ExitStatus) -> String {
+    if let Some(code) = s.code() {
+        format!("exited with code {code}")
+    } else if let Some(sig) = s.signal() {
+        let name = match sig {
+            libc::SIGKILL => " (SIGKILL)",
+            libc::SIGTERM => " (SIGTERM)",
+            libc::SIGSEGV => " (SIGSEGV)",
+            libc::SIGABRT => " (SIGABRT)",
+            _ => "",
+        };
+        format!("killed by signal {sig}{name}")
+    } else {
+        "ended".into()
+    }
+}

@@ -1,0 +1,122 @@
+//! The supervisor: checks the case, launches the nodes, performs the
+//! handshake and drives the schedule documented in [`crate::protocol`].
+
+mod children;
+mod orphans;
+mod progress;
+mod report;
+mod stepping;
+
+pub use children::{bin_dir, binary};
+
+use crate::case::{self, Case, CaseError};
+use crate::protocol::{Handshake, Role, PROTOCOL_VERSION};
+use crate::transport::{self, RunConfig, TransportError};
+use std::path::{Path, PathBuf};
+
+/// Options of `coupler run`.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub case_path: PathBuf,
+    pub out_dir: Option<PathBuf>,
+    /// Show the progress bar (it also hides itself when stderr is not a terminal).
+    pub progress: bool,
+}
+
+/// Why a run failed; each maps to a documented exit code.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{0}")]
+    Case(#[from] CaseError),
+    #[error("cannot start {role}: {source}")]
+    Spawn { role: Role, source: std::io::Error },
+    #[error("{role} died at step {step}: {how} (its log: {log})")]
+    PeerDied { role: Role, step: u64, how: String, log: String },
+    #[error("{role} failed at step {step}: {reason} (its log: {log})")]
+    NodeFailed { role: Role, step: u64, reason: String, log: String },
+    #[error("exchange with {role} broke at step {step}: {source}")]
+    Transport { role: Role, step: u64, source: TransportError },
+    #[error("interrupted by signal {0}")]
+    Interrupted(i32),
+    #[error("{what}: {source}")]
+    Io { what: String, source: std::io::Error },
+    #[error("verification failed:\n  {}", .0.join("\n  "))]
+    Verification(Vec<String>),
+    #[error("{0}")]
+    Other(String),
+}
+
+impl RunError {
+    pub fn exit_code(&self) -> i32 {
+        use crate::exit::*;
+        match self {
+            RunError::Case(_) => USAGE,
+            RunError::NodeFailed { .. } | RunError::Verification(_) => DIVERGED_OR_VERIFICATION,
+            RunError::PeerDied { .. } | RunError::Transport { .. } | RunError::Interrupted(_) => PEER_DIED,
+            RunError::Spawn { .. } | RunError::Io { .. } | RunError::Other(_) => INTERNAL,
+        }
+    }
+}
+
+/// What a finished run produced.
+#[derive(Debug)]
+pub struct Outcome {
+    pub out_dir: PathBuf,
+    pub summary: serde_json::Value,
+}
+
+/// A run id unique on this machine: the coupler's pid and the clock.
+pub fn new_run_id() -> String {
+    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0);
+    format!("{}x{:x}", std::process::id(), (nanos & 0xffff_ffff) as u64)
+}
+
+/// The handshake every node receives.
+pub fn handshake(case: &Case, run_id: &str) -> Handshake {
+    Handshake {
+        run_id: run_id.to_string(),
+        protocol_version: PROTOCOL_VERSION,
+        grid: case.coupling.as_ref().map(|c| c.grid.to_spec()),
+        dt_fluid: case.run.coupling_interval,
+        dt_dem: case.dem.dt,
+        substeps: case.dem.substeps,
+        steps: case.run.steps,
+        snapshot_every: case.run.snapshot_every,
+        coupled: case.gas.is_some(),
+    }
+}
+
+/// `coupler run`: everything from the case file to `summary.json`.
+pub fn run(opts: &RunOptions) -> Result<Outcome, RunError> {
+    let case = case::load(&opts.case_path)?;
+    let out_dir = opts.out_dir.clone().unwrap_or_else(|| PathBuf::from("out").join(&case.name));
+    std::fs::create_dir_all(&out_dir).map_err(|source| RunError::Io { what: format!("cannot create output folder {}", out_dir.display()), source })?;
+    let out_dir = out_dir.canonicalize().map_err(|source| RunError::Io { what: format!("output folder {}", out_dir.display()), source })?;
+    let case_path = opts.case_path.canonicalize().map_err(|source| RunError::Io { what: format!("case file {}", opts.case_path.display()), source })?;
+
+    let removed = orphans::cleanup_orphans();
+    if removed > 0 {
+        tracing::info!(removed, "removed shared memory left by earlier runs whose coupler died");
+    }
+    let run_id = new_run_id();
+    let run = RunConfig { run_id: run_id.clone() };
+    tracing::info!(case = %case.name, run_id, out = %out_dir.display(), steps = case.run.steps, "starting run");
+
+    let result = stepping::drive(&case, &case_path, &out_dir, &run, opts.progress);
+    transport::cleanup_run(&run);
+    let summary = result?;
+    Ok(Outcome { out_dir, summary })
+}
+
+/// Arguments a node binary gets from the coupler.
+pub fn node_args(case_path: &Path, run_id: &str, out: &Path) -> Vec<String> {
+    vec![
+        "run".into(),
+        "--case".into(),
+        case_path.display().to_string(),
+        "--run-id".into(),
+        run_id.into(),
+        "--out".into(),
+        out.display().to_string(),
+    ]
+}

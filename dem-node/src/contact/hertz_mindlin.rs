@@ -1,0 +1,202 @@
+//! Hertz–Mindlin (no-slip) contact force as EDEM and LIGGGHTS define it
+//! (test-cards.md "Hertz–Mindlin"):
+//!
+//! - S_n = 2 E* √(R* δ), F_n = (4/3) E* √R* δ^1.5 = (2/3) S_n δ,
+//! - S_t = 8 G* √(R* δ),
+//! - damping γ = −2 √(5/6) β √(S m*) with β = ln e / √(ln² e + π²), for S = S_n, S_t,
+//! - Coulomb limit |F_t| ≤ μ F_n.
+//!
+//! The normal force is limited to repulsion (F_n ≥ 0): a separating pair is not
+//! glued by the dashpot. That raises the realized restitution above the requested
+//! one for e < 1 (the card lists the values; `validation::impact` checks them).
+//! Validity: small overlaps δ ≪ R* (Hertz), elastic spheres, rate-independent
+//! friction; the damping form is empirical (Tsuji-type, γ ∝ δ^¼).
+
+use crate::params::{ContactPair, EffectiveModuli, Vec3};
+use std::f64::consts::PI;
+
+/// β = ln e / √(ln² e + π²) (≤ 0; 0 for e = 1), the restitution-to-damping map of
+/// the Hertz–Mindlin model. Valid for 0 < e ≤ 1.
+pub fn restitution_beta(e: f64) -> f64 {
+    let l = e.ln();
+    l / (l * l + PI * PI).sqrt()
+}
+
+/// Per-kind contact coefficients, derived once from the parameters so the hot
+/// loop only multiplies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HmCoeffs {
+    /// Effective Young's modulus E* [Pa].
+    pub e_star: f64,
+    /// S_t / S_n = 4 G* / E* (both scale with √(R* δ)).
+    pub st_over_sn: f64,
+    /// √(S_t/S_n), so √(S_t m*) = this · √(S_n m*) costs no extra square root.
+    pub sqrt_st_over_sn: f64,
+    /// −2 √(5/6) β ≥ 0: the damping coefficient is this times √(S m*).
+    pub damp: f64,
+    /// Coulomb friction μ.
+    pub friction: f64,
+}
+
+impl HmCoeffs {
+    pub fn new(moduli: EffectiveModuli, pair: &ContactPair) -> Self {
+        let st_over_sn = 4.0 * moduli.g_star / moduli.e_star;
+        Self {
+            e_star: moduli.e_star,
+            st_over_sn,
+            sqrt_st_over_sn: st_over_sn.sqrt(),
+            damp: -2.0 * (5.0f64 / 6.0).sqrt() * restitution_beta(pair.restitution),
+            friction: pair.friction,
+        }
+    }
+}
+
+/// Result of one contact evaluation, for body i (body j gets the opposite force).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactForce {
+    /// Total contact force on i [N].
+    pub force: Vec3,
+    /// Its tangential part [N], which makes the torques.
+    pub tangential: Vec3,
+    /// Normal force magnitude F_n ≥ 0 [N].
+    pub normal: f64,
+}
+
+/// Force on body i from contact with body j.
+///
+/// - `delta` > 0: overlap [m]; `n`: unit normal from j towards i;
+/// - `v_rel`: velocity of i's contact point relative to j's at the evaluation
+///   time [m/s], used by the dampers;
+/// - `slip`: relative displacement of the contact points since the previous
+///   evaluation [m] (zero for an evaluation that must not advance the history);
+/// - `xi`: stored tangential displacement of the pair [m], updated in place:
+///   first projected onto the current tangent plane with its length kept (the
+///   contact frame rotates with the pair; keeping the length keeps the elastic
+///   energy), then incremented by the tangential part of `slip`, then truncated
+///   so that the stored spring plus the damper give exactly μ F_n when the pair
+///   slides (LIGGGHTS' choice).
+#[inline(always)]
+pub fn hertz_mindlin(
+    c: &HmCoeffs,
+    delta: f64,
+    r_star: f64,
+    m_star: f64,
+    n: &Vec3,
+    v_rel: &Vec3,
+    slip: &Vec3,
+    xi: &mut Vec3,
+) -> ContactForce {
+    let vn = v_rel.dot(n);
+    let v_t = v_rel - n * vn;
+
+    let s_n = 2.0 * c.e_star * (r_star * delta).sqrt();
+    let sq = (s_n * m_star).sqrt();
+    let gamma_n = c.damp * sq;
+    // repulsion only: the dashpot may reduce the elastic force to zero, not below
+    let f_n = (2.0 / 3.0 * s_n * delta - gamma_n * vn).max(0.0);
+
+    // rotate the stored displacement into the current tangent plane
+    let xn = xi.dot(n);
+    if xn != 0.0 {
+        let old2 = xi.norm_squared();
+        let mut t = *xi - n * xn;
+        let new2 = t.norm_squared();
+        if new2 > 1e-24 * old2 {
+            t *= (old2 / new2).sqrt();
+        } else {
+            t = Vec3::zeros();
+        }
+        *xi = t;
+    }
+    *xi += slip - n * slip.dot(n);
+
+    let s_t = c.st_over_sn * s_n;
+    let gamma_t = c.damp * c.sqrt_st_over_sn * sq;
+    let mut f_t = -(*xi * s_t) - v_t * gamma_t;
+    let limit = c.friction * f_n;
+    let ft2 = f_t.norm_squared();
+    if ft2 > limit * limit {
+        f_t *= limit / ft2.sqrt();
+        // the spring keeps what, with the damper, reproduces the sliding force
+        *xi = -(f_t + v_t * gamma_t) / s_t;
+    }
+    ContactForce { force: n * f_n + f_t, tangential: f_t, normal: f_n }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Material;
+
+    fn coeffs(e: f64, mu: f64) -> HmCoeffs {
+        let m = Material { density: 2800.0, young: 48e9, poisson: 0.2 };
+        HmCoeffs::new(EffectiveModuli::of(&m, &m), &ContactPair { restitution: e, friction: mu })
+    }
+
+    #[test]
+    fn static_normal_force_is_hertz() {
+        let c = coeffs(0.5, 0.5);
+        let (r, d) = (5e-3, 1e-5);
+        let n = Vec3::z();
+        let mut xi = Vec3::zeros();
+        let f = hertz_mindlin(&c, d, r, 1e-3, &n, &Vec3::zeros(), &Vec3::zeros(), &mut xi);
+        let expect = 4.0 / 3.0 * c.e_star * r.sqrt() * d.powf(1.5);
+        assert!((f.normal - expect).abs() < 1e-12 * expect);
+        assert!((f.force - n * expect).norm() < 1e-12 * expect);
+    }
+
+    #[test]
+    fn damping_follows_restitution_and_stays_repulsive() {
+        assert_eq!(restitution_beta(1.0), 0.0);
+        let c = coeffs(0.5, 0.0);
+        let beta = 0.5f64.ln() / (0.5f64.ln().powi(2) + PI * PI).sqrt();
+        assert!((c.damp + 2.0 * (5.0f64 / 6.0).sqrt() * beta).abs() < 1e-15);
+        let (r, d, m): (f64, f64, f64) = (5e-3, 1e-5, 1e-3);
+        let n = Vec3::z();
+        let mut xi = Vec3::zeros();
+        // approaching (v_rel·n < 0): more than elastic
+        let s_n = 2.0 * c.e_star * (r * d).sqrt();
+        let el = 2.0 / 3.0 * s_n * d;
+        let f = hertz_mindlin(&c, d, r, m, &n, &(-n * 0.1), &Vec3::zeros(), &mut xi);
+        let expect = el + c.damp * (s_n * m).sqrt() * 0.1;
+        assert!((f.normal - expect).abs() < 1e-12 * expect);
+        // separating fast: the dashpot would pull, the force is cut at zero
+        let f = hertz_mindlin(&c, d, r, m, &n, &(n * 1e4), &Vec3::zeros(), &mut xi);
+        assert_eq!(f.normal, 0.0);
+    }
+
+    #[test]
+    fn tangential_spring_then_coulomb_limit() {
+        let c = coeffs(1.0, 0.3); // e = 1: no damping, pure spring
+        let (r, d, m, dt) = (5e-3, 1e-5, 1e-3, 1e-7);
+        let n = Vec3::z();
+        let v = Vec3::new(1e-3, 0.0, 0.0);
+        let mut xi = Vec3::zeros();
+        let f = hertz_mindlin(&c, d, r, m, &n, &v, &(v * dt), &mut xi);
+        let mat = Material { density: 2800.0, young: 48e9, poisson: 0.2 };
+        let s_t = 8.0 * EffectiveModuli::of(&mat, &mat).g_star * (r * d).sqrt();
+        assert!((xi - v * dt).norm() < 1e-20);
+        let expect = v * dt * s_t;
+        assert!((f.tangential + expect).norm() < 1e-12 * expect.norm());
+        // a long slide saturates at μ F_n, opposing the motion
+        for _ in 0..100_000 {
+            hertz_mindlin(&c, d, r, m, &n, &v, &(v * dt), &mut xi);
+        }
+        let f = hertz_mindlin(&c, d, r, m, &n, &v, &(v * dt), &mut xi);
+        assert!((f.tangential.norm() - 0.3 * f.normal).abs() < 1e-12 * f.normal);
+        assert!(f.tangential.x < 0.0);
+        // the stored spring reproduces the limit force on its own (no damping)
+        assert!(((xi * s_t).norm() - 0.3 * f.normal).abs() < 1e-9 * f.normal);
+    }
+
+    #[test]
+    fn history_is_rotated_into_tangent_plane() {
+        let c = coeffs(1.0, 10.0);
+        let n = Vec3::new(0.0, 0.6, 0.8);
+        let mut xi = Vec3::new(1e-7, 1e-7, 0.0);
+        let len = xi.norm();
+        hertz_mindlin(&c, 1e-5, 5e-3, 1e-3, &n, &Vec3::zeros(), &Vec3::zeros(), &mut xi);
+        assert!(xi.dot(&n).abs() < 1e-22);
+        assert!((xi.norm() - len).abs() < 1e-15 * len.max(1.0));
+    }
+}

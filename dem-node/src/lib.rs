@@ -1,0 +1,35 @@
+//! Augur DEM physics library: soft-sphere discrete element method with a
+//! Hertz–Mindlin (no-slip) contact law, plane walls, linked-cell neighbour search,
+//! velocity-Verlet integration and unresolved CFD-DEM fluid–particle coupling on a
+//! structured Cartesian grid.
+//!
+//! Physics kernels only: no transport, no file I/O, no serialisation. The node
+//! binary (`src/main.rs`) adapts this library to the exchange protocol.
+//!
+//! Entry points: build [`params::DemParams`] and [`particles::Particles`] (for
+//! example with [`insertion::fill_box_lattice`]), create a [`solver::Dem`], call
+//! [`solver::Dem::step`] with the frozen gas fields of the current coupling step,
+//! and [`solver::Dem::particle_fields`] to get what goes back to the gas node.
+
+pub mod contact;
+pub mod coupling;
+pub mod drag;
+pub mod error;
+pub mod insertion;
+pub mod neighbours;
+pub mod params;
+pub mod particles;
+pub mod solver;
+pub mod stats;
+pub mod walls;
+
+#[cfg(test)]
+mod validation;
+
+pub use coupling::{CouplingGrid, GasFrozen, ParticleFields};
+pub use error::DemError;
+pub use insertion::fill_box_lattice;
+pub use params::{ContactPair, DemParams, DragLaw, FluidProps, Material, PlaneWall, Vec3};
+pub use particles::Particles;
+pub use solver::Dem;
+pub use stats::Stats;

@@ -1,0 +1,319 @@
+//! The DEM time stepper.
+//!
+//! Velocity Verlet (kick–drift–kick), one step of `dt`:
+//! 1. half kick v ← v + (dt/2) a(t), ω ← ω + (dt/2) T/I, with the forces of the
+//!    previous step's end (the very first step evaluates them first);
+//! 2. drift x ← x + dt v, then the domain and finiteness check;
+//! 3. forces at the new positions; the tangential history advances by the
+//!    contact-point slip over the step, v_{n+½}·dt (midpoint, second order), and
+//!    the dampers use the predicted end-of-step velocity
+//!    v* = v_{n+½} + (dt/2) F(t)/m (ω likewise). Damping with the half-step
+//!    velocity alone lags by dt/2 and makes the realized restitution first-order
+//!    in dt (1.3 % low at t_c/50 for e = 0.2); the prediction removes that lag.
+//! 4. second half kick with the new forces.
+//!
+//! Fluid forces (when gas fields are given) are re-sampled in each half kick at
+//! the particle's current cell and velocity: pressure-gradient force
+//! F_p = −V_p ∇p and drag β_p (u_g − v), the drag implicit in the kicked velocity,
+//! v' = (v + h (F_other/m + β_p u_g/m)) / (1 + h β_p/m) with h = dt/2, which is
+//! unconditionally stable for any h β_p/m and has the exact terminal velocity as
+//! its fixed point. β_p itself is taken at the velocity before the kick. The cell
+//! voidage used by the drag is the centroid voidage of the positions at the start
+//! of the step (recomputed every step, O(N)).
+//!
+//! Everything runs in fixed sequential order, so runs are bit-reproducible.
+
+use crate::contact::hertz_mindlin::{hertz_mindlin, HmCoeffs};
+use crate::contact::history::PairHistory;
+use crate::coupling::{self, CouplingGrid, FieldScratch, GasFrozen, ParticleFields, OUTSIDE};
+use crate::error::DemError;
+use crate::neighbours::CellGrid;
+use crate::params::{DemParams, EffectiveModuli, FluidProps, Vec3};
+use crate::particles::{sphere_volume, Particles};
+use crate::stats::{ContactTally, Stats};
+use crate::walls::{add_wall_forces, WallHistory};
+
+/// A DEM run: parameters, particle state, neighbour grid, contact history and
+/// optional coupling grid.
+#[derive(Debug, Clone)]
+pub struct Dem {
+    params: DemParams,
+    p: Particles,
+    grid: Option<CouplingGrid>,
+    pp: HmCoeffs,
+    pw: HmCoeffs,
+    cells: CellGrid,
+    history: PairHistory,
+    wall_history: WallHistory,
+    inv_mass: Vec<f64>,
+    inv_inertia: Vec<f64>,
+    volume: Vec<f64>,
+    /// predicted end-of-step velocities for the dampers
+    vel_damp: Vec<Vec3>,
+    omega_damp: Vec<Vec3>,
+    time: f64,
+    steps: u64,
+    forces_ready: bool,
+    tally: ContactTally,
+    /// coupling cell of each particle centre (OUTSIDE if none)
+    pcell: Vec<u32>,
+    /// voidage seen by the drag during the current step
+    step_voidage: Vec<f64>,
+    fields: ParticleFields,
+    scratch: FieldScratch,
+}
+
+impl Dem {
+    /// Validate everything and set up the run. The particles must lie inside
+    /// the domain; a fluid needs a coupling grid.
+    pub fn new(params: DemParams, particles: Particles, grid: Option<CouplingGrid>) -> Result<Dem, DemError> {
+        params.validate()?;
+        particles.validate()?;
+        if let Some(g) = &grid {
+            g.validate()?;
+        }
+        if params.fluid.is_some() && grid.is_none() {
+            return Err(DemError::invalid("fluid", "fluid properties given but no coupling grid"));
+        }
+        let n = particles.len();
+        check_domain(&params, &particles.pos)?;
+        let max_r = particles.max_radius();
+        let cell = if max_r > 0.0 { 2.0 * max_r } else { (params.domain_max - params.domain_min).max() };
+        let cells = CellGrid::new(params.domain_min, params.domain_max, cell, n)?;
+        let pp = HmCoeffs::new(EffectiveModuli::of(&params.particle, &params.particle), &params.particle_particle);
+        let pw = HmCoeffs::new(EffectiveModuli::of(&params.particle, &params.wall), &params.particle_wall);
+        let n_cells = grid.as_ref().map_or(0, |g| g.n_cells());
+        Ok(Dem {
+            pp,
+            pw,
+            cells,
+            history: PairHistory::new(n),
+            wall_history: WallHistory::new(n, params.walls.len()),
+            inv_mass: particles.mass.iter().map(|m| 1.0 / m).collect(),
+            inv_inertia: particles.inertia.iter().map(|i| 1.0 / i).collect(),
+            volume: particles.radius.iter().map(|&r| sphere_volume(r)).collect(),
+            vel_damp: particles.vel.clone(),
+            omega_damp: particles.omega.clone(),
+            time: 0.0,
+            steps: 0,
+            forces_ready: false,
+            tally: ContactTally::default(),
+            pcell: vec![OUTSIDE; n],
+            step_voidage: vec![1.0; n_cells],
+            fields: ParticleFields::empty(n_cells),
+            scratch: FieldScratch::default(),
+            params,
+            p: particles,
+            grid,
+        })
+    }
+
+    /// Advance one DEM step of `params.dt` with the gas frozen at `gas`
+    /// (`None`: no fluid forces this step).
+    pub fn step(&mut self, gas: Option<&GasFrozen>) -> Result<(), DemError> {
+        let fluid = self.fluid_context(gas)?;
+        if !self.forces_ready {
+            self.vel_damp.copy_from_slice(&self.p.vel);
+            self.omega_damp.copy_from_slice(&self.p.omega);
+            self.compute_forces(0.0)?;
+            self.forces_ready = true;
+        }
+        let dt = self.params.dt;
+        if let (Some(_), Some(g)) = (fluid, &self.grid) {
+            coupling::locate(g, &self.p.pos, &mut self.pcell);
+            coupling::centroid_voidage(g, &self.pcell, &self.p.radius, &mut self.step_voidage);
+        }
+        self.kick(0.5 * dt, fluid)?;
+        for (x, v) in self.p.pos.iter_mut().zip(&self.p.vel) {
+            *x += v * dt;
+        }
+        check_state(&self.params, &self.p)?;
+        if let (Some(_), Some(g)) = (fluid, &self.grid) {
+            coupling::locate(g, &self.p.pos, &mut self.pcell);
+        }
+        self.predict_velocities(0.5 * dt);
+        self.compute_forces(dt)?;
+        self.kick(0.5 * dt, fluid)?;
+        self.time += dt;
+        self.steps += 1;
+        Ok(())
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    pub fn particles(&self) -> &Particles {
+        &self.p
+    }
+
+    pub fn params(&self) -> &DemParams {
+        &self.params
+    }
+
+    pub fn grid(&self) -> Option<&CouplingGrid> {
+        self.grid.as_ref()
+    }
+
+    /// Current particle–particle contacts (a < b) and their tangential displacement.
+    pub fn pair_contacts(&self) -> impl Iterator<Item = (usize, usize, Vec3)> + '_ {
+        self.history.contacts()
+    }
+
+    /// Fields for the gas node, accumulated from the current state with the
+    /// frozen `gas` (β_p at the current velocities). Without a coupling grid:
+    /// zero cells. On an error (gas field size, ε ≤ 0 under a voidage-dependent
+    /// law) every K_sl is NaN so the receiver fails loudly; use
+    /// [`Dem::try_particle_fields`] to get the error itself.
+    pub fn particle_fields(&mut self, gas: Option<&GasFrozen>) -> &ParticleFields {
+        if self.try_particle_fields(gas).is_err() {
+            self.fields.k_sl.iter_mut().for_each(|k| *k = f64::NAN);
+        }
+        &self.fields
+    }
+
+    /// [`Dem::particle_fields`] with the error returned.
+    pub fn try_particle_fields(&mut self, gas: Option<&GasFrozen>) -> Result<&ParticleFields, DemError> {
+        let fluid = self.fluid_context(gas)?;
+        if let Some(g) = &self.grid {
+            coupling::locate(g, &self.p.pos, &mut self.pcell);
+            coupling::accumulate_fields(g, fluid.as_ref().map(|(f, g)| (f, *g)), &self.p, &self.pcell, &mut self.scratch, &mut self.fields)?;
+        }
+        Ok(&self.fields)
+    }
+
+    /// Contact statistics of the last force evaluation and energies of the state.
+    pub fn stats(&self) -> Stats {
+        Stats::compute(&self.p, &self.tally)
+    }
+
+    /// First NaN/Inf in the particle state, naming particle and quantity.
+    pub fn check_finite(&self) -> Result<(), DemError> {
+        self.p.check_finite()
+    }
+
+    /// Fluid and gas for this call, checked: gas needs a fluid, a grid and one
+    /// entry per cell.
+    fn fluid_context<'g>(&self, gas: Option<&'g GasFrozen>) -> Result<Option<(FluidProps, &'g GasFrozen)>, DemError> {
+        let Some(gas) = gas else { return Ok(None) };
+        let Some(fluid) = self.params.fluid else {
+            return Err(DemError::invalid("gas", "gas fields given but params.fluid is None"));
+        };
+        let Some(grid) = &self.grid else {
+            return Err(DemError::invalid("gas", "gas fields given but no coupling grid"));
+        };
+        gas.check(grid)?;
+        Ok(Some((fluid, gas)))
+    }
+
+    /// Half kick of length `h` (see the module doc for the implicit drag).
+    fn kick(&mut self, h: f64, fluid: Option<(FluidProps, &GasFrozen)>) -> Result<(), DemError> {
+        let p = &mut self.p;
+        for i in 0..p.vel.len() {
+            let inv_m = self.inv_mass[i];
+            let mut a = p.force[i] * inv_m;
+            let mut v = p.vel[i];
+            match fluid {
+                Some((f, gas)) if self.pcell[i] != OUTSIDE => {
+                    let c = self.pcell[i] as usize;
+                    let u_g = gas.velocity[c];
+                    let d = 2.0 * p.radius[i];
+                    let beta = coupling::particle_beta(&f, c, self.step_voidage[c], d, (u_g - v).norm())?;
+                    a -= gas.pressure_gradient[c] * (self.volume[i] * inv_m);
+                    let bm = beta * inv_m;
+                    v = (v + (a + u_g * bm) * h) / (1.0 + h * bm);
+                }
+                _ => v += a * h,
+            }
+            p.vel[i] = v;
+            p.omega[i] += p.torque[i] * (self.inv_inertia[i] * h);
+        }
+        Ok(())
+    }
+
+    /// v* = v + h F/m, ω* = ω + h T/I with the forces still of the step start.
+    fn predict_velocities(&mut self, h: f64) {
+        let p = &self.p;
+        for i in 0..p.vel.len() {
+            self.vel_damp[i] = p.vel[i] + p.force[i] * (self.inv_mass[i] * h);
+            self.omega_damp[i] = p.omega[i] + p.torque[i] * (self.inv_inertia[i] * h);
+        }
+    }
+
+    /// Gravity plus all contact forces and torques at the current state;
+    /// tangential histories advance by `dt_hist` (0 for the initial evaluation).
+    fn compute_forces(&mut self, dt_hist: f64) -> Result<(), DemError> {
+        let g = self.params.gravity;
+        let p = &mut self.p;
+        for i in 0..p.pos.len() {
+            p.force[i] = g * p.mass[i];
+            p.torque[i] = Vec3::zeros();
+        }
+        self.history.begin();
+        self.cells.bin(&p.pos, &p.radius);
+        let mut tally = ContactTally::default();
+        let (vel, omega, radius, mass) = (&p.vel, &p.omega, &p.radius, &p.mass);
+        let (force, torque) = (&mut p.force, &mut p.torque);
+        let (vel_d, omega_d) = (&self.vel_damp, &self.omega_damp);
+        let history = &mut self.history;
+        let c = &self.pp;
+        self.cells.for_each_overlap(|a, b, d, d2| {
+            let (ra, rb) = (radius[a], radius[b]);
+            let dist = d2.sqrt();
+            // coincident centres have no normal; any fixed choice is as good
+            let n = if dist > 0.0 { d * (1.0 / dist) } else { Vec3::x() };
+            let delta = ra + rb - dist;
+            let r_star = ra * rb / (ra + rb);
+            let m_star = mass[a] * mass[b] / (mass[a] + mass[b]);
+            // contact points at x_a − r_a n and x_b + r_b n
+            let slip = (vel[a] - vel[b] - (omega[a] * ra + omega[b] * rb).cross(&n)) * dt_hist;
+            let v_rel = vel_d[a] - vel_d[b] - (omega_d[a] * ra + omega_d[b] * rb).cross(&n);
+            let mut xi = history.previous(a, b);
+            let f = hertz_mindlin(c, delta, r_star, m_star, &n, &v_rel, &slip, &mut xi);
+            history.store(a, b, xi);
+            force[a] += f.force;
+            force[b] -= f.force;
+            // T = (−r n) × F_t on a; on b, (r_b n) × (−F_t): the same sign
+            let nxf = n.cross(&f.tangential);
+            torque[a] -= nxf * ra;
+            torque[b] -= nxf * rb;
+            tally.add_pair(delta / ra.min(rb));
+            Ok(())
+        })?;
+        add_wall_forces(&self.params.walls, &self.pw, p, vel_d, omega_d, &mut self.wall_history, dt_hist, &mut tally);
+        self.tally = tally;
+        Ok(())
+    }
+}
+
+/// Every centre inside the domain box (boundary included).
+fn check_domain(params: &DemParams, pos: &[Vec3]) -> Result<(), DemError> {
+    let (lo, hi) = (params.domain_min, params.domain_max);
+    for (id, x) in pos.iter().enumerate() {
+        if !(0..3).all(|a| x[a] >= lo[a] && x[a] <= hi[a]) {
+            return Err(DemError::LeftDomain {
+                id,
+                position: [x.x, x.y, x.z],
+                domain_min: [lo.x, lo.y, lo.z],
+                domain_max: [hi.x, hi.y, hi.z],
+            });
+        }
+    }
+    Ok(())
+}
+
+/// After a drift: non-finite velocities or positions first (the cause), then
+/// the domain.
+fn check_state(params: &DemParams, p: &Particles) -> Result<(), DemError> {
+    let all_finite = p.pos.iter().chain(&p.vel).chain(&p.omega).all(|x| x.iter().all(|c| c.is_finite()));
+    if !all_finite {
+        p.check_finite()?;
+    }
+    check_domain(params, &p.pos)
+}

@@ -1,0 +1,128 @@
+//! Quasi-static checks: a sphere resting on a plane, and a small bed settling
+//! in a box; plus the throughput measurement of a settled 3000-particle bed.
+
+use super::common::{bed, bed_parts};
+use crate::params::{ContactPair, DemParams, Material, PlaneWall, Vec3};
+use crate::particles::Particles;
+use crate::solver::Dem;
+use crate::DemError;
+use std::f64::consts::PI;
+
+#[test]
+fn sphere_resting_on_plane_reaches_hertz_static_overlap() {
+    // glass sphere, R = 5 mm, on a steel floor
+    let glass = Material { density: 2800.0, young: 48e9, poisson: 0.2 };
+    let steel = Material { density: 7800.0, young: 210e9, poisson: 0.3 };
+    let r: f64 = 5e-3;
+    let m = glass.density * 4.0 / 3.0 * PI * r.powi(3);
+    let g = 9.81;
+    // F = m g = (4/3) E* √R δ^1.5, 1/E* = Σ (1 − ν²)/E
+    let e_star = 1.0 / ((1.0 - 0.2f64.powi(2)) / 48e9 + (1.0 - 0.3f64.powi(2)) / 210e9);
+    let delta = (m * g / (4.0 / 3.0 * e_star * r.sqrt())).powf(2.0 / 3.0);
+    // linearised contact frequency at rest: k = dF/dδ = 1.5 m g / δ
+    let period = 2.0 * PI * (m / (1.5 * m * g / delta)).sqrt();
+    let params = DemParams {
+        dt: period / 100.0,
+        gravity: Vec3::new(0.0, 0.0, -g),
+        particle: glass,
+        wall: steel,
+        particle_particle: ContactPair { restitution: 0.5, friction: 0.5 },
+        particle_wall: ContactPair { restitution: 0.5, friction: 0.5 },
+        walls: vec![PlaneWall::new(Vec3::zeros(), Vec3::z())],
+        domain_min: Vec3::new(-0.1, -0.1, -0.01),
+        domain_max: Vec3::new(0.1, 0.1, 0.1),
+        fluid: None,
+    };
+    let mut p = Particles::new();
+    p.push(Vec3::new(0.0, 0.0, r), Vec3::zeros(), r, glass.density);
+    let mut dem = Dem::new(params, p, None).unwrap();
+    for _ in 0..5000 {
+        dem.step(None).unwrap();
+    }
+    let got = r - dem.particles().pos[0].z;
+    assert!((got / delta - 1.0).abs() < 1e-6, "static overlap {got} vs Hertz {delta}");
+    assert!(dem.particles().vel[0].norm() < 1e-9);
+    let s = dem.stats();
+    assert_eq!((s.n_contacts, s.n_wall_contacts), (1, 1));
+}
+
+#[test]
+fn small_bed_settles_inside_the_box() {
+    // 300 spheres r = 1 mm, E = 5e7 Pa; t_c of a 0.3 m/s impact ≈ 2e-4 s ≫ dt
+    let mut dem = bed(300, 1e-5, 5e7, 11);
+    let mut ke_max = 0.0f64;
+    let mut ke_mid = 0.0;
+    let steps = 40_000; // 0.4 s
+    for s in 0..steps {
+        dem.step(None).unwrap();
+        let ke = dem.stats().kinetic_energy;
+        ke_max = ke_max.max(ke);
+        if s == steps / 2 {
+            ke_mid = ke;
+        }
+    }
+    dem.check_finite().unwrap();
+    let st = dem.stats();
+    // energy scale: the bed's potential energy of one particle diameter
+    let m = 2500.0 * 4.0 / 3.0 * PI * 1e-9;
+    let scale = 300.0 * m * 9.81 * 2e-3;
+    assert!(ke_max > 1e-2 * scale, "the bed must really fall ({ke_max:e})");
+    assert!(st.kinetic_energy < 1e-3 * ke_max, "KE {:e} of max {ke_max:e}", st.kinetic_energy);
+    assert!(st.kinetic_energy <= ke_mid, "KE must decay: mid {ke_mid:e}, end {:e}", st.kinetic_energy);
+    assert!(st.kinetic_energy < 1e-5 * scale, "bed not at rest: KE {:e}", st.kinetic_energy);
+    assert!(st.mean_overlap_ratio < 0.01, "mean overlap {}", st.mean_overlap_ratio);
+    assert!(st.max_overlap_ratio < 0.05, "max overlap {}", st.max_overlap_ratio);
+    assert!(st.n_contacts > 300, "a packed bed has several contacts per sphere");
+    for x in &dem.particles().pos {
+        assert!(x.z > 0.0 && x.x > 0.0 && x.x < 0.012 && x.y > 0.0 && x.y < 0.012);
+    }
+}
+
+#[test]
+fn particle_leaving_the_domain_is_an_error() {
+    let (mut p, mut params) = bed_parts(10, 1e-5, 5e7, 0.012, 0.04, 3);
+    params.walls.truncate(0); // no floor
+    p.vel[4] = Vec3::new(0.0, 0.0, -50.0);
+    let mut dem = Dem::new(params, p, None).unwrap();
+    let err = (0..1000).find_map(|_| dem.step(None).err()).expect("must fail");
+    match &err {
+        DemError::LeftDomain { id, position, .. } => {
+            assert_eq!(*id, 4);
+            assert!(position[2] < -0.001);
+        }
+        other => panic!("expected LeftDomain, got {other:?}"),
+    }
+    assert!(err.to_string().contains("particle 4 left the domain"));
+}
+
+/// Throughput of a settled 3000-particle bed. Run with
+/// `cargo test -p dem-node --lib --release -- --ignored --nocapture throughput`.
+#[test]
+#[ignore]
+fn throughput_settled_bed_3000() {
+    let (p, params) = bed_parts(3000, 1e-5, 5e7, 0.03, 0.06, 5);
+    let mut dem = Dem::new(params, p, None).unwrap();
+    let t0 = std::time::Instant::now();
+    for _ in 0..30_000 {
+        dem.step(None).unwrap();
+    }
+    let settle = t0.elapsed().as_secs_f64();
+    let s = dem.stats();
+    println!(
+        "settled 0.3 s in {settle:.1} s: KE {:.3e} J, {} contacts, mean overlap {:.2e} r",
+        s.kinetic_energy, s.n_contacts, s.mean_overlap_ratio
+    );
+    let steps = 20_000;
+    let t0 = std::time::Instant::now();
+    for _ in 0..steps {
+        dem.step(None).unwrap();
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let rate = 3000.0 * steps as f64 / wall;
+    println!(
+        "settled bed: {} contacts ({:.2} per particle), {rate:.3e} particle-steps/s",
+        dem.stats().n_contacts,
+        dem.stats().n_contacts as f64 / 3000.0
+    );
+    assert!(rate > 3e6, "below the 3e6 particle-steps/s target: {rate:.3e}");
+}

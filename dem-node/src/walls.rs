@@ -1,0 +1,135 @@
+//! Sphere–plane-wall contacts with the Hertz–Mindlin law (R* = R, m* = m, the
+//! effective moduli of particle and wall material, test-cards.md).
+//!
+//! The walls are infinite half-spaces; with a handful of planes per case (a box,
+//! a floor) the particle × wall loop is cheaper than any search. Each
+//! (particle, wall) pair owns one history slot, reset to zero when not touching.
+
+use crate::contact::hertz_mindlin::{hertz_mindlin, HmCoeffs};
+use crate::params::{PlaneWall, Vec3};
+use crate::particles::Particles;
+use crate::stats::ContactTally;
+
+/// Tangential history of every (particle, wall) pair: slot `i * n_walls + w`.
+#[derive(Debug, Clone)]
+pub struct WallHistory {
+    n_walls: usize,
+    xi: Vec<Vec3>,
+}
+
+impl WallHistory {
+    pub fn new(n_particles: usize, n_walls: usize) -> Self {
+        Self { n_walls, xi: vec![Vec3::zeros(); n_particles * n_walls] }
+    }
+
+    /// Stored displacement of particle `i` on wall `w`.
+    pub fn get(&self, i: usize, w: usize) -> Vec3 {
+        self.xi[i * self.n_walls + w]
+    }
+}
+
+/// Add the wall contact forces and torques of every particle to `p.force` and
+/// `p.torque`. The tangential history advances by the contact-point slip
+/// (v − r ω × n)·`dt_hist` with the particle's current (half-step) velocities
+/// (`dt_hist` = 0: evaluate only); the dampers see the velocities `vel_damp`,
+/// `omega_damp` (the solver's end-of-step prediction).
+///
+/// A sphere of radius r with centre at signed distance d from the plane overlaps
+/// it by δ = r − d when δ > 0; the normal is the wall normal. The contact point
+/// is taken at x − r n.
+#[allow(clippy::too_many_arguments)]
+pub fn add_wall_forces(
+    walls: &[PlaneWall],
+    c: &HmCoeffs,
+    p: &mut Particles,
+    vel_damp: &[Vec3],
+    omega_damp: &[Vec3],
+    hist: &mut WallHistory,
+    dt_hist: f64,
+    tally: &mut ContactTally,
+) {
+    if walls.is_empty() {
+        return;
+    }
+    let nw = walls.len();
+    for i in 0..p.len() {
+        let (x, r) = (p.pos[i], p.radius[i]);
+        for (w, wall) in walls.iter().enumerate() {
+            let delta = r - wall.distance(&x);
+            let slot = &mut hist.xi[i * nw + w];
+            if delta <= 0.0 {
+                *slot = Vec3::zeros();
+                continue;
+            }
+            let n = wall.normal;
+            let slip = (p.vel[i] - p.omega[i].cross(&n) * r) * dt_hist;
+            let v_rel = vel_damp[i] - omega_damp[i].cross(&n) * r;
+            let f = hertz_mindlin(c, delta, r, p.mass[i], &n, &v_rel, &slip, slot);
+            p.force[i] += f.force;
+            p.torque[i] -= n.cross(&f.tangential) * r;
+            tally.add_wall(delta / r);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::{ContactPair, EffectiveModuli, Material};
+
+    fn coeffs(mu: f64) -> HmCoeffs {
+        let m = Material { density: 2500.0, young: 1e8, poisson: 0.3 };
+        HmCoeffs::new(EffectiveModuli::of(&m, &m), &ContactPair { restitution: 0.5, friction: mu })
+    }
+
+    fn one(z: f64, vel: Vec3, omega: Vec3) -> Particles {
+        let mut p = Particles::new();
+        p.push(Vec3::new(0.3, -0.2, z), vel, 1e-3, 2500.0);
+        p.omega[0] = omega;
+        p
+    }
+
+    #[test]
+    fn floor_pushes_up_with_hertz_force() {
+        let c = coeffs(0.5);
+        let floor = [PlaneWall::new(Vec3::zeros(), Vec3::z())];
+        let delta = 1e-5;
+        let mut p = one(1e-3 - delta, Vec3::zeros(), Vec3::zeros());
+        let mut h = WallHistory::new(1, 1);
+        let mut t = ContactTally::default();
+        let (v, w) = (p.vel.clone(), p.omega.clone());
+        add_wall_forces(&floor, &c, &mut p, &v, &w, &mut h, 1e-6, &mut t);
+        let expect = 4.0 / 3.0 * c.e_star * 1e-3f64.sqrt() * delta.powf(1.5);
+        assert!((p.force[0].z - expect).abs() < 1e-12 * expect);
+        assert_eq!(t.walls, 1);
+        assert!((t.max_ratio - delta / 1e-3).abs() < 1e-15);
+        // clear of the wall: no force, history reset
+        let mut q = one(2e-3, Vec3::zeros(), Vec3::zeros());
+        h.xi[0] = Vec3::x();
+        let (v, w) = (q.vel.clone(), q.omega.clone());
+        add_wall_forces(&floor, &c, &mut q, &v, &w, &mut h, 1e-6, &mut t);
+        assert_eq!(q.force[0], Vec3::zeros());
+        assert_eq!(h.get(0, 0), Vec3::zeros());
+    }
+
+    #[test]
+    fn spinning_sphere_gets_friction_and_opposing_torque() {
+        // spinning about +y on a floor: the contact point moves at v_c = −r ω × n = −x r ω
+        let c = coeffs(0.5);
+        let floor = [PlaneWall::new(Vec3::zeros(), Vec3::z())];
+        let mut p = one(1e-3 - 1e-5, Vec3::zeros(), Vec3::new(0.0, 100.0, 0.0));
+        let mut h = WallHistory::new(1, 1);
+        let mut t = ContactTally::default();
+        let (v, w) = (p.vel.clone(), p.omega.clone());
+        add_wall_forces(&floor, &c, &mut p, &v, &w, &mut h, 1e-6, &mut t);
+        let v_c = -Vec3::new(0.0, 100.0, 0.0).cross(&Vec3::z()) * 1e-3;
+        assert!(v_c.x < 0.0);
+        // friction opposes the contact-point slip, the torque opposes the spin
+        assert!(p.force[0].x > 0.0);
+        assert!(p.torque[0].y < 0.0);
+        // torque = (−r n) × F_t exactly
+        let ft = Vec3::new(p.force[0].x, p.force[0].y, 0.0);
+        let expect = (-Vec3::z() * 1e-3).cross(&ft);
+        assert!((p.torque[0] - expect).norm() < 1e-15 * expect.norm());
+    }
+}

@@ -1,0 +1,57 @@
+//! A malformed case is refused before any process starts, with a message that
+//! names the key and what is expected (issue: coupled skeleton, "Done when").
+
+use augur_tests::*;
+use std::time::Duration;
+
+fn refused(replace: &[(&str, &str)], expect: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let case = case_variant("ergun-bed", dir.path(), replace);
+    let out = dir.path().join("out");
+    let r = run_with_watchdog(&["run", case.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], Duration::from_secs(20));
+    assert_eq!(r.code(), 2, "exit code for a case error; stderr:\n{}", r.stderr);
+    for e in expect {
+        assert!(r.stderr.contains(e), "message lacks `{e}`:\n{}", r.stderr);
+    }
+    // Nothing started: no output folder, so no node log and no run.json.
+    assert!(!out.exists(), "output folder was created for a refused case");
+}
+
+#[test]
+fn missing_key_is_named() {
+    refused(&[("viscosity = 1.5e-3\n", "")], &["key `gas.viscosity` is missing", "Pa s"]);
+}
+
+#[test]
+fn wrong_type_is_named() {
+    refused(&[("density = 10.0", "density = \"light\"")], &["density", "invalid type", "expected f64"]);
+}
+
+#[test]
+fn negative_density_is_refused() {
+    refused(&[("density = 7800.0", "density = -7800.0")], &["key `dem.particle.density` = -7800", "a number > 0"]);
+}
+
+#[test]
+fn dem_step_that_does_not_divide_the_fluid_step() {
+    refused(&[("dt = 2e-5", "dt = 3e-5")], &["key `dem.dt`", "divides run.coupling_interval"]);
+}
+
+#[test]
+fn unknown_key_is_refused() {
+    refused(&[("pressure_tolerance = 1e-10", "pressure_tolerance = 1e-10\npresure_max_iter = 5")], &["unknown field `presure_max_iter`", "expected one of"]);
+}
+
+#[test]
+fn missing_case_file_is_a_usage_error() {
+    let r = run_with_watchdog(&["run", "/nonexistent/case.toml", "--quiet"], Duration::from_secs(10));
+    assert_eq!(r.code(), 2, "{}", r.stderr);
+    assert!(r.stderr.contains("/nonexistent/case.toml"), "{}", r.stderr);
+}
+
+#[test]
+fn bad_command_line_is_a_usage_error() {
+    let r = run_with_watchdog(&["run"], Duration::from_secs(10));
+    assert_eq!(r.code(), 2, "{}", r.stderr);
+    assert!(r.stderr.contains("<CASE>"), "{}", r.stderr);
+}

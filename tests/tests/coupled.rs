@@ -1,0 +1,129 @@
+//! Coupled runs through the real binaries: a full settling-sphere run, two
+//! runs at once, the VTK output read back with meshio, and a DEM-only case.
+
+use augur_tests::*;
+use std::path::Path;
+use std::process::Command;
+use std::time::Duration;
+
+fn run_case(case: &Path, out: &Path) -> RunOutput {
+    run_with_watchdog(&["run", case.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], Duration::from_secs(300))
+}
+
+#[test]
+fn settling_sphere_meets_its_references() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = repo().join("cases/settling-sphere/case.toml");
+    let r = run_case(&case, dir.path());
+    assert_eq!(r.code(), 0, "stdout:\n{}\nstderr:\n{}", r.stdout, r.stderr);
+    let s = read_json(&dir.path().join("summary.json"));
+    let m = &s["metrics"];
+    for name in ["terminal_velocity", "velocity_t0.0050", "velocity_t0.0100", "velocity_t0.0200"] {
+        let e = m[name]["relative_error"].as_f64().unwrap_or_else(|| panic!("metric {name} missing: {s}"));
+        let tol = if name == "terminal_velocity" { 0.02 } else { 0.03 };
+        assert!(e < tol, "{name}: relative error {e}");
+    }
+    assert_eq!(s["steps"], 120);
+    for k in ["total", "dem", "gas", "exchange"] {
+        assert!(s["wall_time_s"][k].as_f64().unwrap() >= 0.0);
+    }
+    // Logs of both nodes and the time series are in the output folder.
+    for f in ["dem-node.log", "gas-node.log", "series.csv", "particles.pvd", "fields.pvd", "run.json"] {
+        assert!(dir.path().join(f).is_file(), "{f} missing");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("series.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 121, "header + one row per coupling step");
+}
+
+#[test]
+fn two_coupled_runs_at_once_match_each_run_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = case_variant("settling-sphere", dir.path(), &[("end_time = 0.12", "end_time = 0.03"), ("check_times = [0.005, 0.01, 0.02]", "check_times = [0.01]")]);
+    let outs: Vec<_> = (0..3).map(|i| dir.path().join(format!("run{i}"))).collect();
+    // Runs 0 and 1 at once, then run 2 alone.
+    let spawn = |out: &Path| {
+        coupler()
+            .args(["run", case.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn(&outs[0]), spawn(&outs[1]));
+    let (ra, rb) = (wait_with_watchdog(a, Duration::from_secs(120)), wait_with_watchdog(b, Duration::from_secs(120)));
+    assert_eq!(ra.code(), 0, "{}", ra.stderr);
+    assert_eq!(rb.code(), 0, "{}", rb.stderr);
+    let rc = run_case(&case, &outs[2]);
+    assert_eq!(rc.code(), 0, "{}", rc.stderr);
+    let ids: Vec<String> = outs.iter().map(|o| read_json(&o.join("run.json"))["run_id"].as_str().unwrap().to_string()).collect();
+    assert_ne!(ids[0], ids[1], "concurrent runs must have their own iceoryx2 prefix");
+    // The physics columns are bit-identical; only the timing columns differ.
+    let physics = |o: &Path| -> Vec<String> {
+        let t = std::fs::read_to_string(o.join("series.csv")).unwrap();
+        t.lines().map(|l| l.split(',').take(l.split(',').count() - 2).collect::<Vec<_>>().join(",")).collect()
+    };
+    assert_eq!(physics(&outs[0]), physics(&outs[2]));
+    assert_eq!(physics(&outs[1]), physics(&outs[2]));
+}
+
+#[test]
+fn vtk_output_reads_back_with_meshio() {
+    let Some(py) = venv_python() else {
+        assert!(std::env::var_os("CI").is_none(), "CI must install the venv (scripts/setup-python)");
+        eprintln!("skipped: no .venv (run scripts/setup-python)");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let case = case_variant("settling-sphere", dir.path(), &[("end_time = 0.12", "end_time = 0.02"), ("check_times = [0.005, 0.01, 0.02]", "check_times = [0.01]")]);
+    let r = run_case(&case, dir.path());
+    assert_eq!(r.code(), 0, "{}", r.stderr);
+    let check = repo().join("tests/python/check_vtu.py");
+    let particles = dir.path().join("particles_000020.vtu");
+    let fields = dir.path().join("fields_000020.vtu");
+    let ok = |args: &[&str]| {
+        let o = Command::new(&py).arg(&check).args(args).output().unwrap();
+        assert!(o.status.success(), "{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    };
+    ok(&[particles.to_str().unwrap(), "--expect-points", "1", "--field", "velocity", "--field", "radius"]);
+    ok(&[fields.to_str().unwrap(), "--expect-cells", "90", "--field", "voidage", "--field", "velocity", "--field", "pressure"]);
+}
+
+#[test]
+fn a_case_without_gas_runs_the_dem_node_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r#"
+[case]
+name = "dem-only-drop"
+[run]
+end_time = 0.05
+coupling_interval = 1e-3
+[dem]
+dt = 1e-5
+domain_min = [0.0, 0.0, 0.0]
+domain_max = [0.01, 0.01, 0.02]
+particle = { radius = 5e-4, density = 2500.0, young = 1e7, poisson = 0.3 }
+particle_particle = { restitution = 0.5, friction = 0.3 }
+particle_wall = { restitution = 0.5, friction = 0.3 }
+[[dem.walls]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+[[dem.insert]]
+kind = "single"
+position = [0.005, 0.005, 0.01]
+"#;
+    let case = dir.path().join("case.toml");
+    std::fs::write(&case, text).unwrap();
+    let r = run_case(&case, dir.path());
+    assert_eq!(r.code(), 0, "{}", r.stderr);
+    assert!(dir.path().join("dem-node.log").is_file());
+    assert!(!dir.path().join("gas-node.log").exists(), "no gas node for a DEM-only case");
+    let run = read_json(&dir.path().join("run.json"));
+    assert!(run["nodes"].get("gas-node").is_none());
+    // Free fall for 0.05 s from 10 mm: z = 0.01 − g t²/2 (no wall reached yet).
+    let csv = std::fs::read_to_string(dir.path().join("series.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let iz = header.iter().position(|h| *h == "dem.p0_z").unwrap();
+    let last: Vec<f64> = csv.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    let expect = 0.01 - 0.5 * 9.81 * 0.05f64.powi(2);
+    assert!((last[iz] - expect).abs() < 1e-6, "z = {} vs {expect}", last[iz]);
+}
