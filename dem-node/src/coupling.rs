@@ -89,7 +89,10 @@ pub struct GasFrozen {
 impl GasFrozen {
     /// The same velocity and pressure gradient in all `n` cells.
     pub fn uniform(n: usize, velocity: Vec3, pressure_gradient: Vec3) -> Self {
-        Self { velocity: vec![velocity; n], pressure_gradient: vec![pressure_gradient; n] }
+        Self {
+            velocity: vec![velocity; n],
+            pressure_gradient: vec![pressure_gradient; n],
+        }
     }
 
     /// One entry per cell of `grid`.
@@ -100,7 +103,11 @@ impl GasFrozen {
             ("pressure_gradient", self.pressure_gradient.len()),
         ] {
             if got != expected {
-                return Err(DemError::GasFieldSize { field, expected, got });
+                return Err(DemError::GasFieldSize {
+                    field,
+                    expected,
+                    got,
+                });
             }
         }
         Ok(())
@@ -143,7 +150,10 @@ impl ParticleFields {
 /// Cell of each particle centre into `out` ([`OUTSIDE`] if none).
 pub fn locate(grid: &CouplingGrid, pos: &[Vec3], out: &mut Vec<u32>) {
     out.clear();
-    out.extend(pos.iter().map(|x| grid.cell_of(x).map_or(OUTSIDE, |c| c as u32)));
+    out.extend(
+        pos.iter()
+            .map(|x| grid.cell_of(x).map_or(OUTSIDE, |c| c as u32)),
+    );
 }
 
 /// Centroid voidage ε_c = 1 − Σ V_p / V_cell of every cell into `out`, summing
@@ -162,6 +172,52 @@ pub fn centroid_voidage(grid: &CouplingGrid, cells: &[u32], radius: &[f64], out:
     }
 }
 
+/// Centroid voidage for the drag inside the DEM steps, kept sparse: only the
+/// cells holding particles are written and reset, so a large, mostly empty
+/// coupling grid costs nothing per step. Same formula as [`centroid_voidage`].
+#[derive(Debug, Clone, Default)]
+pub struct StepVoidage {
+    solid: Vec<f64>,
+    cells: Vec<u32>,
+    cell_volume: f64,
+}
+
+impl StepVoidage {
+    pub fn new(grid: &CouplingGrid) -> Self {
+        Self {
+            solid: vec![0.0; grid.n_cells()],
+            cells: Vec::new(),
+            cell_volume: grid.cell_volume(),
+        }
+    }
+
+    /// Accumulate the particle volumes of the current positions.
+    pub fn update(&mut self, grid: &CouplingGrid, pos: &[Vec3], radius: &[f64]) {
+        for &c in &self.cells {
+            if c != OUTSIDE {
+                self.solid[c as usize] = 0.0;
+            }
+        }
+        locate(grid, pos, &mut self.cells);
+        for (&c, &r) in self.cells.iter().zip(radius) {
+            if c != OUTSIDE {
+                self.solid[c as usize] += sphere_volume(r);
+            }
+        }
+    }
+
+    /// Cell of each particle at the last update ([`OUTSIDE`] if none).
+    pub fn cells(&self) -> &[u32] {
+        &self.cells
+    }
+
+    /// ε_c = 1 − Σ V_p / V_cell of cell `c` at the last update.
+    #[inline]
+    pub fn voidage(&self, c: usize) -> f64 {
+        1.0 - self.solid[c] / self.cell_volume
+    }
+}
+
 /// β_p of particle `i` in cell `c` of voidage `eps` for gas velocity `u_g`, with
 /// the refusal of ε ≤ 0 for the laws that need the voidage.
 #[inline]
@@ -173,9 +229,20 @@ pub fn particle_beta(
     slip: f64,
 ) -> Result<f64, DemError> {
     if fluid.drag.uses_voidage() && !(eps > 0.0) {
-        return Err(DemError::NonPositiveVoidage { cell, voidage: eps, law: fluid.drag.name() });
+        return Err(DemError::NonPositiveVoidage {
+            cell,
+            voidage: eps,
+            law: fluid.drag.name(),
+        });
     }
-    Ok(drag::beta_p(fluid.drag, fluid.density, fluid.viscosity, d, eps, slip))
+    Ok(drag::beta_p(
+        fluid.drag,
+        fluid.density,
+        fluid.viscosity,
+        d,
+        eps,
+        slip,
+    ))
 }
 
 /// Scratch sums of [`accumulate_fields`], kept to avoid allocating per call.
@@ -249,7 +316,11 @@ mod tests {
     use super::*;
 
     fn grid() -> CouplingGrid {
-        CouplingGrid { origin: Vec3::new(-1.0, 0.0, 0.0), spacing: Vec3::new(0.5, 1.0, 2.0), cells: [4, 2, 3] }
+        CouplingGrid {
+            origin: Vec3::new(-1.0, 0.0, 0.0),
+            spacing: Vec3::new(0.5, 1.0, 2.0),
+            cells: [4, 2, 3],
+        }
     }
 
     #[test]
@@ -257,12 +328,18 @@ mod tests {
         let g = grid();
         assert_eq!(g.n_cells(), 24);
         assert_eq!(g.cell_of(&Vec3::new(-1.0, 0.0, 0.0)), Some(0));
-        assert_eq!(g.cell_of(&Vec3::new(0.74, 1.5, 5.9)), Some(3 + 4 * (1 + 2 * 2)));
+        assert_eq!(
+            g.cell_of(&Vec3::new(0.74, 1.5, 5.9)),
+            Some(3 + 4 * (1 + 2 * 2))
+        );
         assert_eq!(g.cell_of(&Vec3::new(1.0, 0.5, 0.5)), None); // upper face
         assert_eq!(g.cell_of(&Vec3::new(-1.01, 0.5, 0.5)), None);
         assert_eq!(g.cell_of(&Vec3::new(0.0, f64::NAN, 0.5)), None);
         assert!(g.validate().is_ok());
-        let bad = CouplingGrid { cells: [0, 1, 1], ..g };
+        let bad = CouplingGrid {
+            cells: [0, 1, 1],
+            ..g
+        };
         assert!(bad.validate().is_err());
     }
 
@@ -274,7 +351,11 @@ mod tests {
         gas.pressure_gradient.pop();
         assert_eq!(
             gas.check(&g),
-            Err(DemError::GasFieldSize { field: "pressure_gradient", expected: 24, got: 23 })
+            Err(DemError::GasFieldSize {
+                field: "pressure_gradient",
+                expected: 24,
+                got: 23
+            })
         );
     }
 }

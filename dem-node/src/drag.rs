@@ -177,6 +177,9 @@ mod tests {
         assert!((gidaspow(rho, mu, d, eps, s) / expect - 1.0).abs() < 1e-13);
         assert!(gidaspow(rho, mu, d, 0.9, 0.0).is_finite());
         assert!(gidaspow(rho, mu, d, 1.0, 0.0) > 0.0);
-        assert_eq!(beta_p(DragLaw::Gidaspow, rho, mu, d, eps, s), gidaspow(rho, mu, d, eps, s));
+        assert_eq!(
+            beta_p(DragLaw::Gidaspow, rho, mu, d, eps, s),
+            gidaspow(rho, mu, d, eps, s)
+        );
     }
 }

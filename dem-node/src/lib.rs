@@ -16,6 +16,7 @@ pub mod coupling;
 pub mod drag;
 pub mod error;
 pub mod insertion;
+pub mod neighbour_list;
 pub mod neighbours;
 pub mod params;
 pub mod particles;

@@ -1,12 +1,14 @@
-//! Linked-cell neighbour search, O(N) per step.
+//! Linked-cell search for near pairs, O(N): the builder of the Verlet list
+//! ([`crate::neighbour_list`]).
 //!
-//! The domain box is cut into cells of edge ≥ the largest particle diameter, so
-//! two touching spheres lie in the same or adjacent cells. Particles are binned
-//! by a counting sort into cell order, then each cell is paired with itself and
-//! its 13 "forward" neighbours (half of the 26), which visits every candidate
-//! pair exactly once.
+//! The domain box is cut into cells of edge ≥ the largest particle diameter plus
+//! the skin, so two spheres closer than the skin lie in the same or adjacent
+//! cells. Particles are binned by a counting sort into cell order (their
+//! positions and radii copied alongside, so the candidate loop reads contiguous
+//! memory), then each cell is paired with itself and its 13 "forward"
+//! neighbours (half of the 26), which visits every candidate pair exactly once.
 //!
-//! Nothing here is O(number of cells) per step: counters are reset only where
+//! Nothing here is O(number of cells) per call: counters are reset only where
 //! particles were, and cell starts are assigned in order of first occupancy. A
 //! large, mostly empty domain therefore costs memory (12 bytes a cell) but no
 //! time; the cell count is capped by enlarging cells.
@@ -61,10 +63,16 @@ impl CellGrid {
     /// Grid over `min..max` with cells of edge ≥ `min_cell` for `n` particles.
     pub fn new(min: Vec3, max: Vec3, min_cell: f64, n: usize) -> Result<Self, DemError> {
         if !(min_cell > 0.0 && min_cell.is_finite()) {
-            return Err(DemError::invalid("neighbour cell size", format!("{min_cell}")));
+            return Err(DemError::invalid(
+                "neighbour cell size",
+                format!("{min_cell}"),
+            ));
         }
         if n > u32::MAX as usize / 2 {
-            return Err(DemError::invalid("particles", "too many for 32-bit indices"));
+            return Err(DemError::invalid(
+                "particles",
+                "too many for 32-bit indices",
+            ));
         }
         let ext = max - min;
         let mut cell = min_cell;
@@ -134,38 +142,32 @@ impl CellGrid {
         }
     }
 
-    /// Call `f(a, b, x_a − x_b, |x_a − x_b|²)` with a < b for every pair whose
-    /// spheres overlap (distance < r_a + r_b), in a deterministic order, for the
-    /// state of the preceding [`CellGrid::bin`].
-    #[inline]
-    pub fn for_each_overlap<F>(&self, mut f: F) -> Result<(), DemError>
+    /// Call `f(a, b)` with a < b for every pair whose surfaces are closer than
+    /// `skin` (centre distance < r_a + r_b + skin), in a deterministic order, for
+    /// the state of the preceding [`CellGrid::bin`]. The cells must have been
+    /// sized for this skin ([`CellGrid::new`] with `min_cell` ≥ 2 r_max + skin).
+    pub fn for_each_near<F>(&self, skin: f64, mut f: F)
     where
-        F: FnMut(usize, usize, Vec3, f64) -> Result<(), DemError>,
+        F: FnMut(usize, usize),
     {
         let [nx, ny, nz] = self.dims.map(|d| d as i64);
         let packed = &self.packed;
         let sorted = &self.sorted;
-        let mut visit = |p: usize, q: usize| -> Result<(), DemError> {
+        let mut visit = |p: usize, q: usize| {
             let (u, w) = (&packed[p], &packed[q]);
-            let d = Vec3::new(u[0] - w[0], u[1] - w[1], u[2] - w[2]);
-            let d2 = d.norm_squared();
-            let rs = u[3] + w[3];
+            let d2 = (u[0] - w[0]).powi(2) + (u[1] - w[1]).powi(2) + (u[2] - w[2]).powi(2);
+            let rs = u[3] + w[3] + skin;
             if d2 < rs * rs {
-                let (i, j) = (sorted[p] as usize, sorted[q] as usize);
-                if i < j {
-                    f(i, j, d, d2)?;
-                } else {
-                    f(j, i, -d, d2)?;
-                }
+                let (i, j) = (sorted[p], sorted[q]);
+                f(i.min(j) as usize, i.max(j) as usize);
             }
-            Ok(())
         };
         for p in 0..sorted.len() {
             let c = self.cell_of[sorted[p] as usize] as usize;
             // same cell: only the particles after p
             let end = (self.start[c] + self.count[c]) as usize;
             for q in p + 1..end {
-                visit(p, q)?;
+                visit(p, q);
             }
             let (cx, cy, cz) = (
                 (c % self.dims[0]) as i64,
@@ -180,11 +182,10 @@ impl CellGrid {
                 let nc = (x + nx * (y + ny * z)) as usize;
                 let s = self.start[nc] as usize;
                 for q in s..s + self.count[nc] as usize {
-                    visit(p, q)?;
+                    visit(p, q);
                 }
             }
         }
-        Ok(())
     }
 }
 
@@ -223,20 +224,18 @@ mod tests {
         }
         pos[0] = hi; // a particle on the upper corner must still be binned
         let max_r = rad.iter().copied().fold(0.0, f64::max);
-        let mut grid = CellGrid::new(lo, hi, 2.0 * max_r, n).unwrap();
+        let mut grid = CellGrid::new(lo, hi, 2.0 * max_r + 0.002, n).unwrap();
         grid.bin(&pos, &rad);
         let mut found = Vec::new();
-        grid.for_each_overlap(|a, b, d, d2| {
+        let skin = 0.002;
+        grid.for_each_near(skin, |a, b| {
             assert!(a < b);
-            assert!((d - (pos[a] - pos[b])).norm() == 0.0 && d2 == d.norm_squared());
             found.push((a, b));
-            Ok(())
-        })
-        .unwrap();
+        });
         let mut brute = Vec::new();
         for a in 0..n {
             for b in a + 1..n {
-                if (pos[a] - pos[b]).norm_squared() < (rad[a] + rad[b]).powi(2) {
+                if (pos[a] - pos[b]).norm_squared() < (rad[a] + rad[b] + 0.002).powi(2) {
                     brute.push((a, b));
                 }
             }

@@ -40,13 +40,19 @@ impl Material {
         if !(self.young > 0.0) || (!allow_rigid && !self.young.is_finite()) {
             return Err(DemError::invalid(
                 format!("{name}.young"),
-                format!("Young's modulus must be positive and finite, got {}", self.young),
+                format!(
+                    "Young's modulus must be positive and finite, got {}",
+                    self.young
+                ),
             ));
         }
         if !(self.poisson > -1.0 && self.poisson <= 0.5) {
             return Err(DemError::invalid(
                 format!("{name}.poisson"),
-                format!("Poisson's ratio must lie in (-1, 0.5], got {}", self.poisson),
+                format!(
+                    "Poisson's ratio must lie in (-1, 0.5], got {}",
+                    self.poisson
+                ),
             ));
         }
         if !(self.density > 0.0 && self.density.is_finite()) && !allow_rigid {
@@ -193,7 +199,10 @@ impl DemParams {
     /// Check every parameter's range; the error names the first offender.
     pub fn validate(&self) -> Result<(), DemError> {
         if !(self.dt > 0.0 && self.dt.is_finite()) {
-            return Err(DemError::invalid("dt", format!("must be positive, got {}", self.dt)));
+            return Err(DemError::invalid(
+                "dt",
+                format!("must be positive, got {}", self.dt),
+            ));
         }
         if !self.gravity.iter().all(|g| g.is_finite()) {
             return Err(DemError::invalid("gravity", "must be finite"));
@@ -222,10 +231,16 @@ impl DemParams {
         }
         if let Some(f) = &self.fluid {
             if !(f.density > 0.0 && f.density.is_finite()) {
-                return Err(DemError::invalid("fluid.density", format!("got {}", f.density)));
+                return Err(DemError::invalid(
+                    "fluid.density",
+                    format!("got {}", f.density),
+                ));
             }
             if !(f.viscosity > 0.0 && f.viscosity.is_finite()) {
-                return Err(DemError::invalid("fluid.viscosity", format!("got {}", f.viscosity)));
+                return Err(DemError::invalid(
+                    "fluid.viscosity",
+                    format!("got {}", f.viscosity),
+                ));
             }
         }
         Ok(())
@@ -245,7 +260,11 @@ mod tests {
     use super::*;
 
     fn glass() -> Material {
-        Material { density: 2800.0, young: 48e9, poisson: 0.2 }
+        Material {
+            density: 2800.0,
+            young: 48e9,
+            poisson: 0.2,
+        }
     }
 
     #[test]
@@ -256,7 +275,11 @@ mod tests {
         assert!((e.e_star - 48e9 / (2.0 * (1.0 - nu * nu))).abs() < 1e-3);
         assert!((e.g_star - 48e9 / (4.0 * (2.0 - nu) * (1.0 + nu))).abs() < 1e-3);
         // a rigid wall contributes no compliance
-        let rigid = Material { density: 0.0, young: f64::INFINITY, poisson: 0.3 };
+        let rigid = Material {
+            density: 0.0,
+            young: f64::INFINITY,
+            poisson: 0.3,
+        };
         let w = EffectiveModuli::of(&m, &rigid);
         assert!((w.e_star - 48e9 / (1.0 - nu * nu)).abs() < 1e-3);
     }
@@ -264,11 +287,18 @@ mod tests {
     #[test]
     fn rayleigh_step_of_seed_002() {
         // seed 002: r = 6 mm, ρ = 1300, G = 1e9, ν = 0.3 → E = 2 G (1 + ν)
-        let m = Material { density: 1300.0, young: 2.0 * 1e9 * 1.3, poisson: 0.3 };
+        let m = Material {
+            density: 1300.0,
+            young: 2.0 * 1e9 * 1.3,
+            poisson: 0.3,
+        };
         let dt = rayleigh_time_step(6e-3, 1300.0, &m);
         let expect = std::f64::consts::PI * 6e-3 * (1300.0f64 / 1e9).sqrt() / (0.163 * 0.3 + 0.877);
         assert!((dt - expect).abs() < 1e-15);
-        assert!((dt - 2.32e-5).abs() < 0.01e-5, "the seed quotes 2.32e-5, got {dt}");
+        assert!(
+            (dt - 2.32e-5).abs() < 0.01e-5,
+            "the seed quotes 2.32e-5, got {dt}"
+        );
     }
 
     #[test]
@@ -276,7 +306,10 @@ mod tests {
         let mut p = crate::validation::common::box_params(1e-5, 1e7);
         assert!(p.validate().is_ok());
         p.walls[0].normal = Vec3::new(0.0, 0.0, 2.0);
-        assert!(matches!(p.validate(), Err(DemError::InvalidParameter { .. })));
+        assert!(matches!(
+            p.validate(),
+            Err(DemError::InvalidParameter { .. })
+        ));
         p.walls[0] = PlaneWall::new(Vec3::zeros(), Vec3::new(0.0, 0.0, 2.0));
         assert!(p.validate().is_ok());
         p.particle_particle.restitution = 0.0;

@@ -21,13 +21,18 @@
 //! voidage used by the drag is the centroid voidage of the positions at the start
 //! of the step (recomputed every step, O(N)).
 //!
+//! Contacts come from a Verlet neighbour list ([`crate::neighbour_list`]),
+//! rebuilt only when a particle has moved half the skin; the plane walls keep a
+//! near list rebuilt at the same time.
+//!
 //! Everything runs in fixed sequential order, so runs are bit-reproducible.
 
 use crate::contact::hertz_mindlin::{hertz_mindlin, HmCoeffs};
-use crate::contact::history::PairHistory;
-use crate::coupling::{self, CouplingGrid, FieldScratch, GasFrozen, ParticleFields, OUTSIDE};
+use crate::coupling::{
+    self, CouplingGrid, FieldScratch, GasFrozen, ParticleFields, StepVoidage, OUTSIDE,
+};
 use crate::error::DemError;
-use crate::neighbours::CellGrid;
+use crate::neighbour_list::NeighbourList;
 use crate::params::{DemParams, EffectiveModuli, FluidProps, Vec3};
 use crate::particles::{sphere_volume, Particles};
 use crate::stats::{ContactTally, Stats};
@@ -42,8 +47,7 @@ pub struct Dem {
     grid: Option<CouplingGrid>,
     pp: HmCoeffs,
     pw: HmCoeffs,
-    cells: CellGrid,
-    history: PairHistory,
+    list: NeighbourList,
     wall_history: WallHistory,
     inv_mass: Vec<f64>,
     inv_inertia: Vec<f64>,
@@ -58,7 +62,7 @@ pub struct Dem {
     /// coupling cell of each particle centre (OUTSIDE if none)
     pcell: Vec<u32>,
     /// voidage seen by the drag during the current step
-    step_voidage: Vec<f64>,
+    step_voidage: StepVoidage,
     fields: ParticleFields,
     scratch: FieldScratch,
 }
@@ -66,28 +70,43 @@ pub struct Dem {
 impl Dem {
     /// Validate everything and set up the run. The particles must lie inside
     /// the domain; a fluid needs a coupling grid.
-    pub fn new(params: DemParams, particles: Particles, grid: Option<CouplingGrid>) -> Result<Dem, DemError> {
+    pub fn new(
+        params: DemParams,
+        particles: Particles,
+        grid: Option<CouplingGrid>,
+    ) -> Result<Dem, DemError> {
         params.validate()?;
         particles.validate()?;
         if let Some(g) = &grid {
             g.validate()?;
         }
         if params.fluid.is_some() && grid.is_none() {
-            return Err(DemError::invalid("fluid", "fluid properties given but no coupling grid"));
+            return Err(DemError::invalid(
+                "fluid",
+                "fluid properties given but no coupling grid",
+            ));
         }
         let n = particles.len();
         check_domain(&params, &particles.pos)?;
-        let max_r = particles.max_radius();
-        let cell = if max_r > 0.0 { 2.0 * max_r } else { (params.domain_max - params.domain_min).max() };
-        let cells = CellGrid::new(params.domain_min, params.domain_max, cell, n)?;
-        let pp = HmCoeffs::new(EffectiveModuli::of(&params.particle, &params.particle), &params.particle_particle);
-        let pw = HmCoeffs::new(EffectiveModuli::of(&params.particle, &params.wall), &params.particle_wall);
+        let list = NeighbourList::new(
+            params.domain_min,
+            params.domain_max,
+            particles.max_radius(),
+            n,
+        )?;
+        let pp = HmCoeffs::new(
+            EffectiveModuli::of(&params.particle, &params.particle),
+            &params.particle_particle,
+        );
+        let pw = HmCoeffs::new(
+            EffectiveModuli::of(&params.particle, &params.wall),
+            &params.particle_wall,
+        );
         let n_cells = grid.as_ref().map_or(0, |g| g.n_cells());
         Ok(Dem {
             pp,
             pw,
-            cells,
-            history: PairHistory::new(n),
+            list,
             wall_history: WallHistory::new(n, params.walls.len()),
             inv_mass: particles.mass.iter().map(|m| 1.0 / m).collect(),
             inv_inertia: particles.inertia.iter().map(|i| 1.0 / i).collect(),
@@ -99,7 +118,7 @@ impl Dem {
             forces_ready: false,
             tally: ContactTally::default(),
             pcell: vec![OUTSIDE; n],
-            step_voidage: vec![1.0; n_cells],
+            step_voidage: grid.as_ref().map(StepVoidage::new).unwrap_or_default(),
             fields: ParticleFields::empty(n_cells),
             scratch: FieldScratch::default(),
             params,
@@ -115,13 +134,13 @@ impl Dem {
         if !self.forces_ready {
             self.vel_damp.copy_from_slice(&self.p.vel);
             self.omega_damp.copy_from_slice(&self.p.omega);
-            self.compute_forces(0.0)?;
+            self.compute_forces(0.0);
             self.forces_ready = true;
         }
         let dt = self.params.dt;
         if let (Some(_), Some(g)) = (fluid, &self.grid) {
-            coupling::locate(g, &self.p.pos, &mut self.pcell);
-            coupling::centroid_voidage(g, &self.pcell, &self.p.radius, &mut self.step_voidage);
+            self.step_voidage.update(g, &self.p.pos, &self.p.radius);
+            self.pcell.copy_from_slice(self.step_voidage.cells());
         }
         self.kick(0.5 * dt, fluid)?;
         for (x, v) in self.p.pos.iter_mut().zip(&self.p.vel) {
@@ -132,7 +151,7 @@ impl Dem {
             coupling::locate(g, &self.p.pos, &mut self.pcell);
         }
         self.predict_velocities(0.5 * dt);
-        self.compute_forces(dt)?;
+        self.compute_forces(dt);
         self.kick(0.5 * dt, fluid)?;
         self.time += dt;
         self.steps += 1;
@@ -163,7 +182,12 @@ impl Dem {
 
     /// Current particle–particle contacts (a < b) and their tangential displacement.
     pub fn pair_contacts(&self) -> impl Iterator<Item = (usize, usize, Vec3)> + '_ {
-        self.history.contacts()
+        self.list.contacts()
+    }
+
+    /// Neighbour-list builds so far and pairs listed now (diagnostics).
+    pub fn neighbour_list_info(&self) -> (u64, usize) {
+        (self.list.builds(), self.list.len())
     }
 
     /// Fields for the gas node, accumulated from the current state with the
@@ -179,11 +203,21 @@ impl Dem {
     }
 
     /// [`Dem::particle_fields`] with the error returned.
-    pub fn try_particle_fields(&mut self, gas: Option<&GasFrozen>) -> Result<&ParticleFields, DemError> {
+    pub fn try_particle_fields(
+        &mut self,
+        gas: Option<&GasFrozen>,
+    ) -> Result<&ParticleFields, DemError> {
         let fluid = self.fluid_context(gas)?;
         if let Some(g) = &self.grid {
             coupling::locate(g, &self.p.pos, &mut self.pcell);
-            coupling::accumulate_fields(g, fluid.as_ref().map(|(f, g)| (f, *g)), &self.p, &self.pcell, &mut self.scratch, &mut self.fields)?;
+            coupling::accumulate_fields(
+                g,
+                fluid.as_ref().map(|(f, g)| (f, *g)),
+                &self.p,
+                &self.pcell,
+                &mut self.scratch,
+                &mut self.fields,
+            )?;
         }
         Ok(&self.fields)
     }
@@ -200,13 +234,22 @@ impl Dem {
 
     /// Fluid and gas for this call, checked: gas needs a fluid, a grid and one
     /// entry per cell.
-    fn fluid_context<'g>(&self, gas: Option<&'g GasFrozen>) -> Result<Option<(FluidProps, &'g GasFrozen)>, DemError> {
+    fn fluid_context<'g>(
+        &self,
+        gas: Option<&'g GasFrozen>,
+    ) -> Result<Option<(FluidProps, &'g GasFrozen)>, DemError> {
         let Some(gas) = gas else { return Ok(None) };
         let Some(fluid) = self.params.fluid else {
-            return Err(DemError::invalid("gas", "gas fields given but params.fluid is None"));
+            return Err(DemError::invalid(
+                "gas",
+                "gas fields given but params.fluid is None",
+            ));
         };
         let Some(grid) = &self.grid else {
-            return Err(DemError::invalid("gas", "gas fields given but no coupling grid"));
+            return Err(DemError::invalid(
+                "gas",
+                "gas fields given but no coupling grid",
+            ));
         };
         gas.check(grid)?;
         Ok(Some((fluid, gas)))
@@ -224,7 +267,13 @@ impl Dem {
                     let c = self.pcell[i] as usize;
                     let u_g = gas.velocity[c];
                     let d = 2.0 * p.radius[i];
-                    let beta = coupling::particle_beta(&f, c, self.step_voidage[c], d, (u_g - v).norm())?;
+                    let beta = coupling::particle_beta(
+                        &f,
+                        c,
+                        self.step_voidage.voidage(c),
+                        d,
+                        (u_g - v).norm(),
+                    )?;
                     a -= gas.pressure_gradient[c] * (self.volume[i] * inv_m);
                     let bm = beta * inv_m;
                     v = (v + (a + u_g * bm) * h) / (1.0 + h * bm);
@@ -247,36 +296,49 @@ impl Dem {
     }
 
     /// Gravity plus all contact forces and torques at the current state;
-    /// tangential histories advance by `dt_hist` (0 for the initial evaluation).
-    fn compute_forces(&mut self, dt_hist: f64) -> Result<(), DemError> {
+    /// tangential histories advance by the slip over `dt_hist` (0 for the
+    /// initial evaluation).
+    fn compute_forces(&mut self, dt_hist: f64) {
         let g = self.params.gravity;
         let p = &mut self.p;
         for i in 0..p.pos.len() {
             p.force[i] = g * p.mass[i];
             p.torque[i] = Vec3::zeros();
         }
-        self.history.begin();
-        self.cells.bin(&p.pos, &p.radius);
+        if self.list.update(&p.pos, &p.radius) {
+            self.wall_history
+                .rebuild(&self.params.walls, &p.pos, &p.radius, self.list.skin());
+        }
         let mut tally = ContactTally::default();
-        let (vel, omega, radius, mass) = (&p.vel, &p.omega, &p.radius, &p.mass);
+        let (pos, vel, omega, radius, mass) = (&p.pos, &p.vel, &p.omega, &p.radius, &p.mass);
         let (force, torque) = (&mut p.force, &mut p.torque);
         let (vel_d, omega_d) = (&self.vel_damp, &self.omega_damp);
-        let history = &mut self.history;
         let c = &self.pp;
-        self.cells.for_each_overlap(|a, b, d, d2| {
+        for pair in self.list.pairs_mut() {
+            let (a, b) = (pair.a as usize, pair.b as usize);
             let (ra, rb) = (radius[a], radius[b]);
+            let d = pos[a] - pos[b];
+            let d2 = d.norm_squared();
+            if d2 >= (ra + rb) * (ra + rb) {
+                pair.touching = false;
+                pair.xi = Vec3::zeros();
+                continue;
+            }
+            pair.touching = true;
             let dist = d2.sqrt();
             // coincident centres have no normal; any fixed choice is as good
-            let n = if dist > 0.0 { d * (1.0 / dist) } else { Vec3::x() };
+            let n = if dist > 0.0 {
+                d * (1.0 / dist)
+            } else {
+                Vec3::x()
+            };
             let delta = ra + rb - dist;
             let r_star = ra * rb / (ra + rb);
             let m_star = mass[a] * mass[b] / (mass[a] + mass[b]);
             // contact points at x_a − r_a n and x_b + r_b n
             let slip = (vel[a] - vel[b] - (omega[a] * ra + omega[b] * rb).cross(&n)) * dt_hist;
             let v_rel = vel_d[a] - vel_d[b] - (omega_d[a] * ra + omega_d[b] * rb).cross(&n);
-            let mut xi = history.previous(a, b);
-            let f = hertz_mindlin(c, delta, r_star, m_star, &n, &v_rel, &slip, &mut xi);
-            history.store(a, b, xi);
+            let f = hertz_mindlin(c, delta, r_star, m_star, &n, &v_rel, &slip, &mut pair.xi);
             force[a] += f.force;
             force[b] -= f.force;
             // T = (−r n) × F_t on a; on b, (r_b n) × (−F_t): the same sign
@@ -284,11 +346,18 @@ impl Dem {
             torque[a] -= nxf * ra;
             torque[b] -= nxf * rb;
             tally.add_pair(delta / ra.min(rb));
-            Ok(())
-        })?;
-        add_wall_forces(&self.params.walls, &self.pw, p, vel_d, omega_d, &mut self.wall_history, dt_hist, &mut tally);
+        }
+        add_wall_forces(
+            &self.params.walls,
+            &self.pw,
+            p,
+            vel_d,
+            omega_d,
+            &mut self.wall_history,
+            dt_hist,
+            &mut tally,
+        );
         self.tally = tally;
-        Ok(())
     }
 }
 
@@ -311,7 +380,12 @@ fn check_domain(params: &DemParams, pos: &[Vec3]) -> Result<(), DemError> {
 /// After a drift: non-finite velocities or positions first (the cause), then
 /// the domain.
 fn check_state(params: &DemParams, p: &Particles) -> Result<(), DemError> {
-    let all_finite = p.pos.iter().chain(&p.vel).chain(&p.omega).all(|x| x.iter().all(|c| c.is_finite()));
+    let all_finite = p
+        .pos
+        .iter()
+        .chain(&p.vel)
+        .chain(&p.omega)
+        .all(|x| x.iter().all(|c| c.is_finite()));
     if !all_finite {
         p.check_finite()?;
     }

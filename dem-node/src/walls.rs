@@ -10,26 +10,50 @@ use crate::params::{PlaneWall, Vec3};
 use crate::particles::Particles;
 use crate::stats::ContactTally;
 
-/// Tangential history of every (particle, wall) pair: slot `i * n_walls + w`.
+/// Near (particle, wall) pairs and the tangential history of every pair, slot
+/// `i * n_walls + w`.
+///
+/// The candidates are rebuilt together with the particle neighbour list (same
+/// skin, same s/2 displacement criterion), so a sphere that can touch a wall
+/// before the next rebuild is always listed; slots of unlisted pairs stay zero.
 #[derive(Debug, Clone)]
 pub struct WallHistory {
     n_walls: usize,
     xi: Vec<Vec3>,
+    near: Vec<(u32, u32)>,
 }
 
 impl WallHistory {
     pub fn new(n_particles: usize, n_walls: usize) -> Self {
-        Self { n_walls, xi: vec![Vec3::zeros(); n_particles * n_walls] }
+        Self {
+            n_walls,
+            xi: vec![Vec3::zeros(); n_particles * n_walls],
+            near: Vec::new(),
+        }
     }
 
     /// Stored displacement of particle `i` on wall `w`.
     pub fn get(&self, i: usize, w: usize) -> Vec3 {
         self.xi[i * self.n_walls + w]
     }
+
+    /// List the (particle, wall) pairs with a gap below `skin` (d < r + skin).
+    pub fn rebuild(&mut self, walls: &[PlaneWall], pos: &[Vec3], radius: &[f64], skin: f64) {
+        self.near.clear();
+        for (i, (x, r)) in pos.iter().zip(radius).enumerate() {
+            for (w, wall) in walls.iter().enumerate() {
+                if wall.distance(x) < r + skin {
+                    self.near.push((i as u32, w as u32));
+                } else {
+                    self.xi[i * self.n_walls + w] = Vec3::zeros();
+                }
+            }
+        }
+    }
 }
 
-/// Add the wall contact forces and torques of every particle to `p.force` and
-/// `p.torque`. The tangential history advances by the contact-point slip
+/// Add the wall contact forces and torques of the listed near pairs (see
+/// [`WallHistory::rebuild`]) to `p.force` and `p.torque`. The tangential history advances by the contact-point slip
 /// (v − r ω × n)·`dt_hist` with the particle's current (half-step) velocities
 /// (`dt_hist` = 0: evaluate only); the dampers see the velocities `vel_damp`,
 /// `omega_damp` (the solver's end-of-step prediction).
@@ -48,27 +72,24 @@ pub fn add_wall_forces(
     dt_hist: f64,
     tally: &mut ContactTally,
 ) {
-    if walls.is_empty() {
-        return;
-    }
     let nw = walls.len();
-    for i in 0..p.len() {
+    for &(i, w) in &hist.near {
+        let (i, w) = (i as usize, w as usize);
+        let wall = &walls[w];
         let (x, r) = (p.pos[i], p.radius[i]);
-        for (w, wall) in walls.iter().enumerate() {
-            let delta = r - wall.distance(&x);
-            let slot = &mut hist.xi[i * nw + w];
-            if delta <= 0.0 {
-                *slot = Vec3::zeros();
-                continue;
-            }
-            let n = wall.normal;
-            let slip = (p.vel[i] - p.omega[i].cross(&n) * r) * dt_hist;
-            let v_rel = vel_damp[i] - omega_damp[i].cross(&n) * r;
-            let f = hertz_mindlin(c, delta, r, p.mass[i], &n, &v_rel, &slip, slot);
-            p.force[i] += f.force;
-            p.torque[i] -= n.cross(&f.tangential) * r;
-            tally.add_wall(delta / r);
+        let delta = r - wall.distance(&x);
+        let slot = &mut hist.xi[i * nw + w];
+        if delta <= 0.0 {
+            *slot = Vec3::zeros();
+            continue;
         }
+        let n = wall.normal;
+        let slip = (p.vel[i] - p.omega[i].cross(&n) * r) * dt_hist;
+        let v_rel = vel_damp[i] - omega_damp[i].cross(&n) * r;
+        let f = hertz_mindlin(c, delta, r, p.mass[i], &n, &v_rel, &slip, slot);
+        p.force[i] += f.force;
+        p.torque[i] -= n.cross(&f.tangential) * r;
+        tally.add_wall(delta / r);
     }
 }
 
@@ -78,8 +99,18 @@ mod tests {
     use crate::params::{ContactPair, EffectiveModuli, Material};
 
     fn coeffs(mu: f64) -> HmCoeffs {
-        let m = Material { density: 2500.0, young: 1e8, poisson: 0.3 };
-        HmCoeffs::new(EffectiveModuli::of(&m, &m), &ContactPair { restitution: 0.5, friction: mu })
+        let m = Material {
+            density: 2500.0,
+            young: 1e8,
+            poisson: 0.3,
+        };
+        HmCoeffs::new(
+            EffectiveModuli::of(&m, &m),
+            &ContactPair {
+                restitution: 0.5,
+                friction: mu,
+            },
+        )
     }
 
     fn one(z: f64, vel: Vec3, omega: Vec3) -> Particles {
@@ -96,6 +127,7 @@ mod tests {
         let delta = 1e-5;
         let mut p = one(1e-3 - delta, Vec3::zeros(), Vec3::zeros());
         let mut h = WallHistory::new(1, 1);
+        h.rebuild(&floor, &p.pos, &p.radius, 1e-4);
         let mut t = ContactTally::default();
         let (v, w) = (p.vel.clone(), p.omega.clone());
         add_wall_forces(&floor, &c, &mut p, &v, &w, &mut h, 1e-6, &mut t);
@@ -106,6 +138,8 @@ mod tests {
         // clear of the wall: no force, history reset
         let mut q = one(2e-3, Vec3::zeros(), Vec3::zeros());
         h.xi[0] = Vec3::x();
+        h.rebuild(&floor, &q.pos, &q.radius, 1e-4);
+        assert!(h.near.is_empty(), "2 mm centre height is beyond the skin");
         let (v, w) = (q.vel.clone(), q.omega.clone());
         add_wall_forces(&floor, &c, &mut q, &v, &w, &mut h, 1e-6, &mut t);
         assert_eq!(q.force[0], Vec3::zeros());
@@ -119,6 +153,7 @@ mod tests {
         let floor = [PlaneWall::new(Vec3::zeros(), Vec3::z())];
         let mut p = one(1e-3 - 1e-5, Vec3::zeros(), Vec3::new(0.0, 100.0, 0.0));
         let mut h = WallHistory::new(1, 1);
+        h.rebuild(&floor, &p.pos, &p.radius, 1e-4);
         let mut t = ContactTally::default();
         let (v, w) = (p.vel.clone(), p.omega.clone());
         add_wall_forces(&floor, &c, &mut p, &v, &w, &mut h, 1e-6, &mut t);

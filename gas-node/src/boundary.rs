@@ -18,7 +18,7 @@ pub const ZMAX: usize = 5;
 ///
 /// - `Wall`: no slip, all velocity components zero at the face.
 /// - `Slip`: symmetry plane, zero normal velocity and zero tangential stress.
-/// - `VelocityInlet`: prescribed SUPERFICIAL normal velocity `ε u·n_in` [m/s]
+/// - `VelocityInlet`: prescribed SUPERFICIAL normal velocity `ε u·n_in` \[m/s\]
 ///   (i.e. the volumetric flux per unit face area), positive INTO the domain;
 ///   tangential velocity zero. The interstitial face velocity is this value
 ///   divided by the voidage of the adjacent cell.
@@ -67,7 +67,10 @@ pub(crate) fn validate(boundaries: &[Boundary; 6]) -> Result<(), GasError> {
             _ => {}
         }
         let partner = face ^ 1;
-        let (a, b2) = (b.kind() == SideKind::Periodic, boundaries[partner].kind() == SideKind::Periodic);
+        let (a, b2) = (
+            b.kind() == SideKind::Periodic,
+            boundaries[partner].kind() == SideKind::Periodic,
+        );
         if a != b2 {
             return Err(GasError::bad(format!(
                 "face {face} and face {partner} must both be Periodic or neither"
@@ -93,7 +96,14 @@ mod tests {
 
     #[test]
     fn periodic_must_be_paired() {
-        let mut b = [Boundary::Wall, Boundary::Wall, Boundary::Wall, Boundary::Wall, Boundary::Wall, Boundary::Wall];
+        let mut b = [
+            Boundary::Wall,
+            Boundary::Wall,
+            Boundary::Wall,
+            Boundary::Wall,
+            Boundary::Wall,
+            Boundary::Wall,
+        ];
         assert!(validate(&b).is_ok());
         b[XMIN] = Boundary::Periodic;
         assert!(validate(&b).is_err());
@@ -103,12 +113,22 @@ mod tests {
 
     #[test]
     fn bad_values_rejected() {
-        let mut b = [Boundary::Wall, Boundary::Wall, Boundary::Wall, Boundary::Wall, Boundary::Wall, Boundary::Wall];
+        let mut b = [
+            Boundary::Wall,
+            Boundary::Wall,
+            Boundary::Wall,
+            Boundary::Wall,
+            Boundary::Wall,
+            Boundary::Wall,
+        ];
         b[ZMAX] = Boundary::PressureOutlet { p: f64::INFINITY };
         assert!(validate(&b).is_err());
         b[ZMAX] = Boundary::PressureOutlet { p: 0.0 };
         b[ZMIN] = Boundary::VelocityInlet {
-            normal_superficial: Schedule::Steps { times: vec![], values: vec![] },
+            normal_superficial: Schedule::Steps {
+                times: vec![],
+                values: vec![],
+            },
         };
         assert!(validate(&b).is_err());
         assert_eq!(outward_sign(ZMIN), -1.0);

@@ -55,7 +55,9 @@ pub(crate) fn require_positive(x: f64, what: &str) -> Result<(), GasError> {
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {
-        Err(GasError::bad(format!("{what} must be finite and > 0, got {x}")))
+        Err(GasError::bad(format!(
+            "{what} must be finite and > 0, got {x}"
+        )))
     }
 }
 

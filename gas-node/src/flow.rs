@@ -7,11 +7,11 @@ use crate::topology::{Role, Topology};
 
 /// Face fields of the three velocity components (index = component axis).
 pub(crate) struct Flow {
-    /// Interstitial velocity `u` on the faces [m/s].
+    /// Interstitial velocity `u` on the faces \[m/s\].
     pub u: [Vec<f64>; 3],
     /// `u` at the start of the step (u^n).
     pub u_old: [Vec<f64>; 3],
-    /// Superficial volumetric flux `ε_f u_f A` along +axis [m³/s].
+    /// Superficial volumetric flux `ε_f u_f A` along +axis \[m³/s\].
     pub phi: [Vec<f64>; 3],
     /// Face voidage ε_f^{n+1}, linear interpolation of the two cells.
     pub eps: [Vec<f64>; 3],
@@ -25,13 +25,24 @@ impl Flow {
         for e in eps.iter_mut() {
             e.fill(1.0);
         }
-        Flow { u: zeros(), u_old: zeros(), phi: zeros(), eps }
+        Flow {
+            u: zeros(),
+            u_old: zeros(),
+            phi: zeros(),
+            eps,
+        }
     }
 
     /// Start of a step: store u^n, interpolate ε^{n+1} to the faces, and set the
     /// velocity and flux of the fixed faces at time `t_new` (backward Euler
     /// evaluates boundary values at the new time level).
-    pub fn begin_step(&mut self, topo: &Topology, fields: &ParticleFields, boundaries: &[Boundary; 6], t_new: f64) {
+    pub fn begin_step(
+        &mut self,
+        topo: &Topology,
+        fields: &ParticleFields,
+        boundaries: &[Boundary; 6],
+        t_new: f64,
+    ) {
         let inlet = boundaries.each_ref().map(|b| match b {
             Boundary::VelocityInlet { normal_superficial } => normal_superficial.value(t_new),
             _ => 0.0,
@@ -92,10 +103,16 @@ impl Flow {
     }
 
     /// Volumetric imbalance of each cell, `Σ_out φ + (ε^{n+1} − ε^n) V / dt`
-    /// [m³/s], written to `out`; returns `max |imbalance| / scale` with scale
+    /// \[m³/s\], written to `out`; returns `max |imbalance| / scale` with scale
     /// the largest per-cell throughput `½ Σ|φ| + |Δε| V/dt` (so the measure is
     /// relative and stays meaningful in near-stagnant gas).
-    pub fn continuity_error(&self, topo: &Topology, fields: &ParticleFields, dt: f64, out: &mut [f64]) -> f64 {
+    pub fn continuity_error(
+        &self,
+        topo: &Topology,
+        fields: &ParticleFields,
+        dt: f64,
+        out: &mut [f64],
+    ) -> f64 {
         let g = &topo.grid;
         let v = g.cell_volume();
         let (mut worst, mut scale) = (0.0f64, 0.0f64);

@@ -10,7 +10,7 @@
 use crate::error::{require_finite, require_positive, GasError};
 
 /// Uniform Cartesian grid: `origin` is the low corner, `spacing` the cell size
-/// per axis [m], `cells` the number of cells per axis.
+/// per axis \[m\], `cells` the number of cells per axis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
     pub origin: [f64; 3],
@@ -37,18 +37,18 @@ impl Grid {
         [c % nx, (c / nx) % ny, c / (nx * ny)]
     }
 
-    /// Centre of cell `c` [m].
+    /// Centre of cell `c` \[m\].
     pub fn cell_centre(&self, c: usize) -> [f64; 3] {
         let ijk = self.cell_ijk(c);
         std::array::from_fn(|a| self.origin[a] + (ijk[a] as f64 + 0.5) * self.spacing[a])
     }
 
-    /// Cell volume `dx dy dz` [m³].
+    /// Cell volume `dx dy dz` \[m³\].
     pub fn cell_volume(&self) -> f64 {
         self.spacing[0] * self.spacing[1] * self.spacing[2]
     }
 
-    /// Area of a face normal to `axis` [m²].
+    /// Area of a face normal to `axis` \[m²\].
     pub fn face_area(&self, axis: usize) -> f64 {
         let (a, b) = others(axis);
         self.spacing[a] * self.spacing[b]
@@ -86,7 +86,9 @@ impl Grid {
     pub fn validate(&self) -> Result<(), GasError> {
         for a in 0..3 {
             if self.cells[a] == 0 {
-                return Err(GasError::bad(format!("grid needs at least one cell along axis {a}")));
+                return Err(GasError::bad(format!(
+                    "grid needs at least one cell along axis {a}"
+                )));
             }
             require_positive(self.spacing[a], "grid spacing")?;
             require_finite(self.origin[a], "grid origin")?;
@@ -119,7 +121,11 @@ mod tests {
     use super::*;
 
     fn grid() -> Grid {
-        Grid { origin: [1.0, 2.0, 3.0], spacing: [0.1, 0.2, 0.4], cells: [3, 4, 5] }
+        Grid {
+            origin: [1.0, 2.0, 3.0],
+            spacing: [0.1, 0.2, 0.4],
+            cells: [3, 4, 5],
+        }
     }
 
     #[test]

@@ -15,33 +15,35 @@
 //!
 //! Module map: `grid`, `boundary`, `schedule` (inputs); `topology` (static
 //! connectivity); `fields` (DEM fields), `flow` (face state); `momentum`,
-//! `pressure`, `cg` (discrete operators and solvers); `piso`, `simplec`
-//! (step algorithms); `solver` (public object), `output` (accessors).
+//! `pressure`, `cg` (discrete operators and solvers); `coupling` (PISO and
+//! SIMPLEC steps); `solver` (public object), `output` (accessors).
 
 // Index loops over several parallel arrays read more clearly than zips here.
 #![allow(clippy::needless_range_loop)]
 
 mod boundary;
 mod cg;
+mod coupling;
 mod error;
 mod fields;
 mod flow;
 mod grid;
 mod momentum;
 mod output;
-mod piso;
 mod pressure;
 mod schedule;
-mod simplec;
 mod solver;
+mod stencil;
 mod topology;
 
 #[cfg(test)]
+mod balance_tests;
+#[cfg(test)]
 mod test_support;
 #[cfg(test)]
-mod validation_tests;
+mod transient_tests;
 #[cfg(test)]
-mod balance_tests;
+mod validation_tests;
 
 pub use boundary::{Boundary, XMAX, XMIN, YMAX, YMIN, ZMAX, ZMIN};
 pub use error::GasError;

@@ -89,6 +89,7 @@ fn serve(case_path: &std::path::Path, run_id: &str, out: PathBuf) -> Result<()> 
     };
     let solver = GasSolver::new(params).context("setting up the gas solver")?;
     let n = g.n_cells();
+    eprintln!("gas-node: {} cells ({} × {} × {}), dt = {} s", n, g.cells[0], g.cells[1], g.cells[2], case.run.coupling_interval);
     let mut node = GasNode {
         spec: g.to_spec(),
         inlet: gas.inlet().map(|(f, s)| (f, s.clone())),

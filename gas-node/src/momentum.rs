@@ -18,6 +18,13 @@
 //! (cell Péclet numbers are small there), and has no effect in fully
 //! developed flow (Poiseuille test).
 //!
+//! The viscous term is ∇·(εμ∇u), the form specified for this solver; seed 003
+//! eq 17 also has the transpose and dilatation parts of the stress, which
+//! cancel for constant ε and are small against drag in beds.
+//!
+//! Validity: incompressible (Mach ≪ 1) Newtonian gas, constant ρ and μ;
+//! first order in time and in convection.
+//!
 //! Result per unknown face: a_P u_P = Σ a_nb u_nb + b0 − g (p_hi − p_lo),
 //! with g = ε_f A (twice that on an outlet face, whose pressure node lies
 //! half a spacing away).
@@ -60,7 +67,14 @@ impl MomentumSystem {
     }
 
     /// Assembles the coefficients of component `d` for every unknown face.
-    pub fn assemble(&mut self, d: usize, topo: &Topology, ph: Physics, fields: &ParticleFields, flow: &Flow) {
+    pub fn assemble(
+        &mut self,
+        d: usize,
+        topo: &Topology,
+        ph: Physics,
+        fields: &ParticleFields,
+        flow: &Flow,
+    ) {
         let g = &topo.grid;
         let st = &topo.comps[d];
         let h = g.spacing;
@@ -121,7 +135,7 @@ impl MomentumSystem {
                         // also convects that zero value in.
                         let area = h[d] * h[third(d, a)];
                         let eps_b = at_face(lo, hi, |c| eps[c]);
-                        ap += ph.mu * eps_b * area / h[a];
+                        ap += ph.mu * eps_b * area / (0.5 * h[a]);
                         let side = 2 * a + (s > 0) as usize;
                         if topo.sides[side] == SideKind::Inlet {
                             let (mut q_sum, mut q_n) = (0.0, 0.0);
@@ -163,7 +177,16 @@ impl MomentumSystem {
     /// norm of the right-hand side (or `max_sweeps`). Diagonal dominance
     /// (a_P > Σ a_nb) guarantees convergence. Returns (sweeps, relative residual).
     #[allow(clippy::too_many_arguments)]
-    pub fn solve(&mut self, d: usize, topo: &Topology, u: &mut [f64], p: &[f64], p_out: &[f64; 6], tol: f64, max_sweeps: usize) -> (usize, f64) {
+    pub fn solve(
+        &mut self,
+        d: usize,
+        topo: &Topology,
+        u: &mut [f64],
+        p: &[f64],
+        p_out: &[f64; 6],
+        tol: f64,
+        max_sweeps: usize,
+    ) -> (usize, f64) {
         let st = &topo.comps[d];
         let mut norm_b = 0.0;
         for &f in &st.unknowns {
@@ -181,7 +204,11 @@ impl MomentumSystem {
             for &f in st.unknowns.iter().rev() {
                 self.relax(f, st.nb[f], u);
             }
-            rel = if norm_b > 0.0 { r2.sqrt() / norm_b } else { r2.sqrt() };
+            rel = if norm_b > 0.0 {
+                r2.sqrt() / norm_b
+            } else {
+                r2.sqrt()
+            };
             if rel <= tol || r2 == 0.0 {
                 return (sweep, rel);
             }
@@ -220,7 +247,14 @@ impl MomentumSystem {
 
     /// Relative L2 residual of the full momentum equation at (u, p), used as
     /// the SIMPLEC outer-loop convergence measure.
-    pub fn residual(&self, d: usize, topo: &Topology, u: &[f64], p: &[f64], p_out: &[f64; 6]) -> f64 {
+    pub fn residual(
+        &self,
+        d: usize,
+        topo: &Topology,
+        u: &[f64],
+        p: &[f64],
+        p_out: &[f64; 6],
+    ) -> f64 {
         let st = &topo.comps[d];
         let (mut r2, mut b2) = (0.0, 0.0);
         for &f in &st.unknowns {

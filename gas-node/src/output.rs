@@ -26,7 +26,7 @@ impl GasSolver {
         }
     }
 
-    /// FULL pressure at cell centres, p = p' + ρ g·(x_c − origin) [Pa].
+    /// FULL pressure at cell centres, p = p' + ρ g·(x_c − origin) \[Pa\].
     pub fn cell_pressure(&self, out: &mut [f64]) {
         let g = &self.topo.grid;
         let rho = self.params.density;
@@ -38,7 +38,7 @@ impl GasSolver {
         }
     }
 
-    /// FULL pressure gradient ∇p = ∇p' + ρ g at cell centres [Pa/m]. Per axis
+    /// FULL pressure gradient ∇p = ∇p' + ρ g at cell centres \[Pa/m\]. Per axis
     /// the mean of the two face gradients of the cell; a face on a wall, slip
     /// or inlet carries no pressure gradient of its own, so the other face's
     /// value is used (one-sided difference); an outlet face uses its Dirichlet
@@ -67,13 +67,15 @@ impl GasSolver {
         let h = self.topo.grid.spacing[d];
         match st.role[f] {
             Role::Interior => Some(MomentumSystem::dp(&self.topo, d, f, &self.p, &self.p_out) / h),
-            Role::Outlet(_) => Some(MomentumSystem::dp(&self.topo, d, f, &self.p, &self.p_out) / (0.5 * h)),
+            Role::Outlet(_) => {
+                Some(MomentumSystem::dp(&self.topo, d, f, &self.p, &self.p_out) / (0.5 * h))
+            }
             Role::Copy(m) => self.face_gradient(d, m),
             Role::Fixed(_) => None,
         }
     }
 
-    /// Modified pressure p' = p − ρ g·(x − origin) per cell [Pa].
+    /// Modified pressure p' = p − ρ g·(x − origin) per cell \[Pa\].
     pub fn modified_pressure(&self) -> &[f64] {
         &self.p
     }
@@ -121,7 +123,7 @@ impl GasSolver {
         sum / count as f64
     }
 
-    /// Gas mass flow through domain face `face` [kg/s], outward positive:
+    /// Gas mass flow through domain face `face` \[kg/s\], outward positive:
     /// ρ Σ ε u·n A over the face. NaN for an invalid face number.
     pub fn mass_flow(&self, face: usize) -> f64 {
         if face >= 6 {
@@ -129,7 +131,11 @@ impl GasSolver {
         }
         let g = &self.topo.grid;
         let a = face / 2;
-        let pos = if face.is_multiple_of(2) { 0 } else { g.cells[a] };
+        let pos = if face.is_multiple_of(2) {
+            0
+        } else {
+            g.cells[a]
+        };
         let sign = outward_sign(face);
         let mut sum = 0.0;
         for (f, phi) in self.flow.phi[a].iter().enumerate() {
@@ -145,7 +151,10 @@ impl GasSolver {
     pub fn check_finite(&self) -> Result<(), GasError> {
         for (c, p) in self.p.iter().enumerate() {
             if !p.is_finite() {
-                return Err(GasError::NonFinite { cell: c, quantity: "pressure" });
+                return Err(GasError::NonFinite {
+                    cell: c,
+                    quantity: "pressure",
+                });
             }
         }
         for d in 0..3 {
@@ -153,7 +162,10 @@ impl GasSolver {
             for (f, u) in self.flow.u[d].iter().enumerate() {
                 if !u.is_finite() {
                     let cell = if st.hi[f] != NONE { st.hi[f] } else { st.lo[f] };
-                    return Err(GasError::NonFinite { cell, quantity: VELOCITY_NAMES[d] });
+                    return Err(GasError::NonFinite {
+                        cell,
+                        quantity: VELOCITY_NAMES[d],
+                    });
                 }
             }
         }

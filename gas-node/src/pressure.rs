@@ -16,10 +16,11 @@
 //! couple to the Dirichlet value `p_b` half a spacing away (D_f already holds
 //! the factor 2 through g_f).
 
-use crate::cg::{CgWorkspace, StencilMatrix};
+use crate::cg::CgWorkspace;
 use crate::fields::ParticleFields;
 use crate::flow::Flow;
 use crate::momentum::MomentumSystem;
+use crate::stencil::StencilMatrix;
 use crate::topology::{Role, Topology, NONE};
 
 /// Which diagonal the velocity–pressure relation uses.
@@ -59,7 +60,13 @@ impl PressureSystem {
     }
 
     /// Builds the matrix and the coefficients D_f from the momentum diagonals.
-    pub fn assemble_matrix(&mut self, topo: &Topology, mom: &[MomentumSystem; 3], flow: &Flow, kind: Consistency) {
+    pub fn assemble_matrix(
+        &mut self,
+        topo: &Topology,
+        mom: &[MomentumSystem; 3],
+        flow: &Flow,
+        kind: Consistency,
+    ) {
         self.mat.diag.fill(0.0);
         self.mat.off.iter_mut().for_each(|o| *o = [0.0; 6]);
         for d in 0..3 {
@@ -107,7 +114,15 @@ impl PressureSystem {
     /// and the outlet pressures `p_out` (PISO passes them relative to the
     /// reference pressure, so that a large ambient value does not swamp the
     /// dynamic part in floating point).
-    pub fn assemble_rhs(&mut self, topo: &Topology, flow: &Flow, vel: [&[f64]; 3], fields: &ParticleFields, dt: f64, p_out: &[f64; 6]) {
+    pub fn assemble_rhs(
+        &mut self,
+        topo: &Topology,
+        flow: &Flow,
+        vel: [&[f64]; 3],
+        fields: &ParticleFields,
+        dt: f64,
+        p_out: &[f64; 6],
+    ) {
         let v = topo.grid.cell_volume();
         for c in 0..self.rhs.len() {
             self.rhs[c] = -(fields.eps[c] - fields.eps_old[c]) * v / dt;
@@ -146,7 +161,14 @@ impl PressureSystem {
     }
 
     /// Velocity update `u_f = vel_f − D_f (p_hi − p_lo)` on the unknown faces.
-    pub fn correct(&self, topo: &Topology, flow: &mut Flow, vel: [&[f64]; 3], p: &[f64], p_out: &[f64; 6]) {
+    pub fn correct(
+        &self,
+        topo: &Topology,
+        flow: &mut Flow,
+        vel: [&[f64]; 3],
+        p: &[f64],
+        p_out: &[f64; 6],
+    ) {
         for d in 0..3 {
             for &f in &topo.comps[d].unknowns {
                 let dp = MomentumSystem::dp(topo, d, f, p, p_out);
@@ -168,7 +190,9 @@ pub(crate) fn symmetric(a: &StencilMatrix) -> bool {
             }
             // Slot of c seen from n is the opposite side on the same axis.
             let back = k ^ 1;
-            if a.nb[n][back] != c || (a.off[c][k] - a.off[n][back]).abs() > 1e-14 * a.off[c][k].abs().max(1e-300) {
+            if a.nb[n][back] != c
+                || (a.off[c][k] - a.off[n][back]).abs() > 1e-14 * a.off[c][k].abs().max(1e-300)
+            {
                 return false;
             }
         }
@@ -184,7 +208,14 @@ mod tests {
 
     #[test]
     fn matrix_is_symmetric_and_diagonally_dominant() {
-        let mut params = column([3, 2, 5], 1e-3, 0.01, Boundary::Wall, Algorithm::Piso { correctors: 2 }, 1e-3);
+        let mut params = column(
+            [3, 2, 5],
+            1e-3,
+            0.01,
+            Boundary::Wall,
+            Algorithm::Piso { correctors: 2 },
+            1e-3,
+        );
         params.boundaries[XMIN] = Boundary::Periodic;
         params.boundaries[XMAX] = Boundary::Periodic;
         let mut s = GasSolver::new(params).unwrap();

@@ -1,5 +1,5 @@
 //! Public solver object: parameters, construction, particle input and time
-//! stepping. The step algorithms live in `piso.rs` and `simplec.rs`, the field
+//! stepping. The step algorithms live in `coupling.rs`, the field
 //! accessors in `output.rs`.
 
 use crate::boundary::{self, Boundary};
@@ -30,7 +30,7 @@ pub enum Algorithm {
     Simplec { max_outer: usize, tolerance: f64 },
 }
 
-/// Everything fixed for a run. `viscosity` is dynamic [Pa s]; `gravity` [m/s²]
+/// Everything fixed for a run. `viscosity` is dynamic \[Pa s\]; `gravity` \[m/s²\]
 /// only enters the reported full pressure and its gradient (the solved
 /// pressure is the modified one, p' = p − ρ g·(x − origin)). `boundaries` in
 /// order xmin, xmax, ymin, ymax, zmin, zmax. `pressure_tolerance` is the
@@ -81,11 +81,11 @@ pub struct GasSolver {
     pub(crate) flow: Flow,
     pub(crate) mom: [MomentumSystem; 3],
     pub(crate) pres: PressureSystem,
-    /// Modified pressure p' per cell [Pa].
+    /// Modified pressure p' per cell \[Pa\].
     pub(crate) p: Vec<f64>,
     /// SIMPLEC pressure correction (scratch).
     pub(crate) p_corr: Vec<f64>,
-    /// Per-cell continuity imbalance of the last step [m³/s] (scratch).
+    /// Per-cell continuity imbalance of the last step \[m³/s\] (scratch).
     pub(crate) imbalance: Vec<f64>,
     /// Outlet pressure per domain face (0 where not an outlet).
     pub(crate) p_out: [f64; 6],
@@ -109,12 +109,21 @@ impl GasSolver {
             Boundary::PressureOutlet { p } => *p,
             _ => 0.0,
         });
-        let phys = Physics { rho: params.density, mu: params.viscosity, dt: params.dt };
+        let phys = Physics {
+            rho: params.density,
+            mu: params.viscosity,
+            dt: params.dt,
+        };
         let mom = std::array::from_fn(|d| MomentumSystem::new(params.grid.n_faces(d)));
         let pres = PressureSystem::new(&topo);
         let mut flow = Flow::new(&topo);
         // p' = p_out everywhere is the exact rest state with an outlet.
-        let p0 = p_out.iter().zip(&sides).find(|(_, s)| **s == boundary::SideKind::Outlet).map(|(p, _)| *p).unwrap_or(0.0);
+        let p0 = p_out
+            .iter()
+            .zip(&sides)
+            .find(|(_, s)| **s == boundary::SideKind::Outlet)
+            .map(|(p, _)| *p)
+            .unwrap_or(0.0);
         let fields = ParticleFields::new(n);
         flow.begin_step(&topo, &fields, &params.boundaries, 0.0);
         flow.update_fluxes(&topo);
@@ -150,14 +159,17 @@ impl GasSolver {
     pub fn step(&mut self) -> Result<StepReport, GasError> {
         let report = match self.params.algorithm {
             Algorithm::Piso { correctors } => self.piso_step(correctors)?,
-            Algorithm::Simplec { max_outer, tolerance } => self.simplec_step(max_outer, tolerance)?,
+            Algorithm::Simplec {
+                max_outer,
+                tolerance,
+            } => self.simplec_step(max_outer, tolerance)?,
         };
         self.fields.advance();
         self.time += self.params.dt;
         Ok(report)
     }
 
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -177,7 +189,10 @@ fn validate(p: &GasParams) -> Result<(), GasError> {
     require_positive(p.density, "density")?;
     require_finite(p.viscosity, "viscosity")?;
     if p.viscosity < 0.0 {
-        return Err(GasError::bad(format!("viscosity must be ≥ 0, got {}", p.viscosity)));
+        return Err(GasError::bad(format!(
+            "viscosity must be ≥ 0, got {}",
+            p.viscosity
+        )));
     }
     for g in p.gravity {
         require_finite(g, "gravity")?;
@@ -191,8 +206,13 @@ fn validate(p: &GasParams) -> Result<(), GasError> {
         return Err(GasError::bad("pressure_max_iter must be ≥ 1"));
     }
     match p.algorithm {
-        Algorithm::Piso { correctors: 0 } => Err(GasError::bad("PISO needs at least one corrector")),
-        Algorithm::Simplec { max_outer, tolerance } => {
+        Algorithm::Piso { correctors: 0 } => {
+            Err(GasError::bad("PISO needs at least one corrector"))
+        }
+        Algorithm::Simplec {
+            max_outer,
+            tolerance,
+        } => {
             if max_outer == 0 {
                 return Err(GasError::bad("SIMPLEC needs max_outer ≥ 1"));
             }

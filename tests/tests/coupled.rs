@@ -6,6 +6,9 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Duration;
 
+/// Turns settling-sphere's verification section into an unused comment.
+const VERIFICATION_OFF: (&str, &str) = ("[verification]\nkind = \"settling-sphere\"\ntolerance = 0.02\ncheck_times = [0.005, 0.01, 0.02]", "");
+
 fn run_case(case: &Path, out: &Path) -> RunOutput {
     run_with_watchdog(&["run", case.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], Duration::from_secs(300))
 }
@@ -38,7 +41,8 @@ fn settling_sphere_meets_its_references() {
 #[test]
 fn two_coupled_runs_at_once_match_each_run_alone() {
     let dir = tempfile::tempdir().unwrap();
-    let case = case_variant("settling-sphere", dir.path(), &[("end_time = 0.12", "end_time = 0.03"), ("check_times = [0.005, 0.01, 0.02]", "check_times = [0.01]")]);
+    // A short run without its verification (which needs the terminal velocity).
+    let case = case_variant("settling-sphere", dir.path(), &[("end_time = 0.12", "end_time = 0.03"), VERIFICATION_OFF]);
     let outs: Vec<_> = (0..3).map(|i| dir.path().join(format!("run{i}"))).collect();
     // Runs 0 and 1 at once, then run 2 alone.
     let spawn = |out: &Path| {
@@ -74,7 +78,7 @@ fn vtk_output_reads_back_with_meshio() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    let case = case_variant("settling-sphere", dir.path(), &[("end_time = 0.12", "end_time = 0.02"), ("check_times = [0.005, 0.01, 0.02]", "check_times = [0.01]")]);
+    let case = case_variant("settling-sphere", dir.path(), &[("end_time = 0.12", "end_time = 0.02"), VERIFICATION_OFF]);
     let r = run_case(&case, dir.path());
     assert_eq!(r.code(), 0, "{}", r.stderr);
     let check = repo().join("tests/python/check_vtu.py");
@@ -95,7 +99,7 @@ fn a_case_without_gas_runs_the_dem_node_alone() {
 [case]
 name = "dem-only-drop"
 [run]
-end_time = 0.05
+end_time = 0.03
 coupling_interval = 1e-3
 [dem]
 dt = 1e-5
@@ -119,11 +123,11 @@ position = [0.005, 0.005, 0.01]
     assert!(!dir.path().join("gas-node.log").exists(), "no gas node for a DEM-only case");
     let run = read_json(&dir.path().join("run.json"));
     assert!(run["nodes"].get("gas-node").is_none());
-    // Free fall for 0.05 s from 10 mm: z = 0.01 − g t²/2 (no wall reached yet).
+    // Free fall for 0.03 s from 10 mm: z = 0.01 − g t²/2 (no wall reached yet).
     let csv = std::fs::read_to_string(dir.path().join("series.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let iz = header.iter().position(|h| *h == "dem.p0_z").unwrap();
     let last: Vec<f64> = csv.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
-    let expect = 0.01 - 0.5 * 9.81 * 0.05f64.powi(2);
+    let expect = 0.01 - 0.5 * 9.81 * 0.03f64.powi(2);
     assert!((last[iz] - expect).abs() < 1e-6, "z = {} vs {expect}", last[iz]);
 }

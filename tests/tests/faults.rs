@@ -42,7 +42,11 @@ fn kill_mid_run(victim: &str, delay: Duration) {
     assert_eq!(shm_of_run(&run_id), Vec::<String>::new(), "shared memory of the run remains");
 
     // The next run starts cleanly.
-    let case2 = case_variant("settling-sphere", dir.path(), &[("end_time = 0.12", "end_time = 0.01"), ("check_times = [0.005, 0.01, 0.02]", "check_times = [0.005]")]);
+    let case2 = case_variant(
+        "settling-sphere",
+        dir.path(),
+        &[("end_time = 0.12", "end_time = 0.01"), ("[verification]\nkind = \"settling-sphere\"\ntolerance = 0.02\ncheck_times = [0.005, 0.01, 0.02]", "")],
+    );
     let out2 = dir.path().join("out2");
     let r2 = run_with_watchdog(&["run", case2.to_str().unwrap(), "--out", out2.to_str().unwrap(), "--quiet"], Duration::from_secs(60));
     assert_eq!(r2.code(), 0, "{}", r2.stderr);

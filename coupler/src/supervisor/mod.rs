@@ -2,7 +2,6 @@
 //! handshake and drives the schedule documented in [`crate::protocol`].
 
 mod children;
-mod orphans;
 mod progress;
 mod report;
 mod stepping;
@@ -94,7 +93,7 @@ pub fn run(opts: &RunOptions) -> Result<Outcome, RunError> {
     let out_dir = out_dir.canonicalize().map_err(|source| RunError::Io { what: format!("output folder {}", out_dir.display()), source })?;
     let case_path = opts.case_path.canonicalize().map_err(|source| RunError::Io { what: format!("case file {}", opts.case_path.display()), source })?;
 
-    let removed = orphans::cleanup_orphans();
+    let removed = transport::cleanup_orphans();
     if removed > 0 {
         tracing::info!(removed, "removed shared memory left by earlier runs whose coupler died");
     }

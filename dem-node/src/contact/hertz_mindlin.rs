@@ -120,7 +120,11 @@ pub fn hertz_mindlin(
         // the spring keeps what, with the damper, reproduces the sliding force
         *xi = -(f_t + v_t * gamma_t) / s_t;
     }
-    ContactForce { force: n * f_n + f_t, tangential: f_t, normal: f_n }
+    ContactForce {
+        force: n * f_n + f_t,
+        tangential: f_t,
+        normal: f_n,
+    }
 }
 
 #[cfg(test)]
@@ -129,8 +133,18 @@ mod tests {
     use crate::params::Material;
 
     fn coeffs(e: f64, mu: f64) -> HmCoeffs {
-        let m = Material { density: 2800.0, young: 48e9, poisson: 0.2 };
-        HmCoeffs::new(EffectiveModuli::of(&m, &m), &ContactPair { restitution: e, friction: mu })
+        let m = Material {
+            density: 2800.0,
+            young: 48e9,
+            poisson: 0.2,
+        };
+        HmCoeffs::new(
+            EffectiveModuli::of(&m, &m),
+            &ContactPair {
+                restitution: e,
+                friction: mu,
+            },
+        )
     }
 
     #[test]
@@ -173,7 +187,11 @@ mod tests {
         let v = Vec3::new(1e-3, 0.0, 0.0);
         let mut xi = Vec3::zeros();
         let f = hertz_mindlin(&c, d, r, m, &n, &v, &(v * dt), &mut xi);
-        let mat = Material { density: 2800.0, young: 48e9, poisson: 0.2 };
+        let mat = Material {
+            density: 2800.0,
+            young: 48e9,
+            poisson: 0.2,
+        };
         let s_t = 8.0 * EffectiveModuli::of(&mat, &mat).g_star * (r * d).sqrt();
         assert!((xi - v * dt).norm() < 1e-20);
         let expect = v * dt * s_t;
@@ -195,7 +213,16 @@ mod tests {
         let n = Vec3::new(0.0, 0.6, 0.8);
         let mut xi = Vec3::new(1e-7, 1e-7, 0.0);
         let len = xi.norm();
-        hertz_mindlin(&c, 1e-5, 5e-3, 1e-3, &n, &Vec3::zeros(), &Vec3::zeros(), &mut xi);
+        hertz_mindlin(
+            &c,
+            1e-5,
+            5e-3,
+            1e-3,
+            &n,
+            &Vec3::zeros(),
+            &Vec3::zeros(),
+            &mut xi,
+        );
         assert!(xi.dot(&n).abs() < 1e-22);
         assert!((xi.norm() - len).abs() < 1e-15 * len.max(1.0));
     }

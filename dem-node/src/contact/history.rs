@@ -91,7 +91,9 @@ impl PairHistory {
 
     /// Current contacts as (a, b, ξ) with a < b, in discovery order.
     pub fn contacts(&self) -> impl Iterator<Item = (usize, usize, Vec3)> + '_ {
-        self.new.iter().map(|&(a, b, xi)| (a as usize, b as usize, xi))
+        self.new
+            .iter()
+            .map(|&(a, b, xi)| (a as usize, b as usize, xi))
     }
 }
 

@@ -15,7 +15,11 @@ pub fn box_params(dt: f64, young: f64) -> DemParams {
 
 /// Settling box of floor `xy` × `xy` and height `z`, domain 50 % taller.
 pub fn box_params_sized(dt: f64, young: f64, xy: f64, z: f64) -> DemParams {
-    let mat = Material { density: 2500.0, young, poisson: 0.3 };
+    let mat = Material {
+        density: 2500.0,
+        young,
+        poisson: 0.3,
+    };
     let walls = vec![
         PlaneWall::new(Vec3::zeros(), Vec3::z()),
         PlaneWall::new(Vec3::zeros(), Vec3::x()),
@@ -28,8 +32,14 @@ pub fn box_params_sized(dt: f64, young: f64, xy: f64, z: f64) -> DemParams {
         gravity: Vec3::new(0.0, 0.0, -9.81),
         particle: mat,
         wall: mat,
-        particle_particle: ContactPair { restitution: 0.3, friction: 0.5 },
-        particle_wall: ContactPair { restitution: 0.3, friction: 0.5 },
+        particle_particle: ContactPair {
+            restitution: 0.3,
+            friction: 0.5,
+        },
+        particle_wall: ContactPair {
+            restitution: 0.3,
+            friction: 0.5,
+        },
         walls,
         domain_min: Vec3::new(-0.001, -0.001, -0.001),
         domain_max: Vec3::new(xy + 0.001, xy + 0.001, 1.5 * z),
@@ -39,12 +49,19 @@ pub fn box_params_sized(dt: f64, young: f64, xy: f64, z: f64) -> DemParams {
 
 /// No walls, no gravity, a 0.4 m cube around the origin (impact tests).
 pub fn free_params(dt: f64, mat: Material, restitution: f64) -> DemParams {
-    let pair = ContactPair { restitution, friction: 0.5 };
+    let pair = ContactPair {
+        restitution,
+        friction: 0.5,
+    };
     DemParams {
         dt,
         gravity: Vec3::zeros(),
         particle: mat,
-        wall: Material { density: 0.0, young: f64::INFINITY, poisson: 0.3 },
+        wall: Material {
+            density: 0.0,
+            young: f64::INFINITY,
+            poisson: 0.3,
+        },
         particle_particle: pair,
         particle_wall: pair,
         walls: Vec::new(),
@@ -61,9 +78,23 @@ pub fn bed(n: usize, dt: f64, young: f64, seed: u64) -> Dem {
 }
 
 /// Particles and parameters of a bed in a box of floor `xy`² and height `z`.
-pub fn bed_parts(n: usize, dt: f64, young: f64, xy: f64, z: f64, seed: u64) -> (Particles, DemParams) {
+pub fn bed_parts(
+    n: usize,
+    dt: f64,
+    young: f64,
+    xy: f64,
+    z: f64,
+    seed: u64,
+) -> (Particles, DemParams) {
     let params = box_params_sized(dt, young, xy, z);
-    let p = crate::insertion::fill_box_lattice(Vec3::zeros(), Vec3::new(xy, xy, z), n, 1e-3, 2500.0, seed)
-        .expect("bed fits its box");
+    let p = crate::insertion::fill_box_lattice(
+        Vec3::zeros(),
+        Vec3::new(xy, xy, z),
+        n,
+        1e-3,
+        2500.0,
+        seed,
+    )
+    .expect("bed fits its box");
     (p, params)
 }

@@ -19,8 +19,15 @@ const MU: f64 = 1e-4;
 /// One particle at rest near the top of a tall column of 1 mm (10 d) cells,
 /// gas at rest with the hydrostatic pressure gradient ρ_f g.
 fn setup(dt: f64, rho_p: f64) -> (Dem, GasFrozen) {
-    let mat = Material { density: rho_p, young: 1e7, poisson: 0.3 };
-    let pair = ContactPair { restitution: 0.5, friction: 0.5 };
+    let mat = Material {
+        density: rho_p,
+        young: 1e7,
+        poisson: 0.3,
+    };
+    let pair = ContactPair {
+        restitution: 0.5,
+        friction: 0.5,
+    };
     let grid = CouplingGrid {
         origin: Vec3::new(-0.005, -0.005, -0.3),
         spacing: Vec3::repeat(0.001),
@@ -36,11 +43,24 @@ fn setup(dt: f64, rho_p: f64) -> (Dem, GasFrozen) {
         walls: Vec::new(),
         domain_min: Vec3::new(-0.005, -0.005, -0.3),
         domain_max: Vec3::new(0.005, 0.005, 0.005),
-        fluid: Some(FluidProps { density: RHO_F, viscosity: MU, drag: DragLaw::SchillerNaumann }),
+        fluid: Some(FluidProps {
+            density: RHO_F,
+            viscosity: MU,
+            drag: DragLaw::SchillerNaumann,
+        }),
     };
     let mut p = Particles::new();
-    p.push(Vec3::new(0.0002, 0.0003, 0.0045), Vec3::zeros(), D / 2.0, rho_p);
-    let gas = GasFrozen::uniform(grid.n_cells(), Vec3::zeros(), Vec3::new(0.0, 0.0, -RHO_F * G));
+    p.push(
+        Vec3::new(0.0002, 0.0003, 0.0045),
+        Vec3::zeros(),
+        D / 2.0,
+        rho_p,
+    );
+    let gas = GasFrozen::uniform(
+        grid.n_cells(),
+        Vec3::zeros(),
+        Vec3::new(0.0, 0.0, -RHO_F * G),
+    );
     (Dem::new(params, p, Some(grid)).unwrap(), gas)
 }
 
@@ -97,7 +117,12 @@ fn schiller_naumann_settling_card() {
         dem.step(Some(&gas)).unwrap();
         if k < checks.len() && s == checks[k] {
             let v = -dem.particles().vel[0].z;
-            assert!((v / reference[k] - 1.0).abs() < 0.02, "t = {}: {v} vs {}", dem.time(), reference[k]);
+            assert!(
+                (v / reference[k] - 1.0).abs() < 0.02,
+                "t = {}: {v} vs {}",
+                dem.time(),
+                reference[k]
+            );
             k += 1;
         }
     }
@@ -130,7 +155,11 @@ fn neutrally_buoyant_particle_stays_at_rest() {
     for _ in 0..1000 {
         dem.step(Some(&gas)).unwrap();
     }
-    assert!(dem.particles().vel[0].norm() < 1e-12, "{:?}", dem.particles().vel[0]);
+    assert!(
+        dem.particles().vel[0].norm() < 1e-12,
+        "{:?}",
+        dem.particles().vel[0]
+    );
     // without gas fields the same particle falls freely
     dem.step(None).unwrap();
     assert!(dem.particles().vel[0].z < -1e-4);

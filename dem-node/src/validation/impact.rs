@@ -63,19 +63,40 @@ fn run(
         prev = d;
     }
     let t_contact = t_end.expect("contact ended") - t_start.expect("contact began");
-    Measured { delta_max: dmax, f_max: fmax, t_contact, restitution: speed(dem.particles()) / v_in }
+    Measured {
+        delta_max: dmax,
+        f_max: fmax,
+        t_contact,
+        restitution: speed(dem.particles()) / v_in,
+    }
 }
 
 /// Two equal spheres at ±v/2 along x, touching after a few steps.
-fn pair(m: Material, r: f64, v_rel: f64, e: f64, steps_per_contact: f64) -> (Measured, (f64, f64, f64)) {
+fn pair(
+    m: Material,
+    r: f64,
+    v_rel: f64,
+    e: f64,
+    steps_per_contact: f64,
+) -> (Measured, (f64, f64, f64)) {
     let e_star = 1.0 / (2.0 * (1.0 - m.poisson * m.poisson) / m.young);
     let (r_star, m_star) = (r / 2.0, mass(&m, r) / 2.0);
     let reference = hertz(e_star, r_star, m_star, v_rel);
     let dt = reference.2 / steps_per_contact;
     let gap = 2.5 * v_rel * dt;
     let mut p = Particles::new();
-    p.push(Vec3::new(-r - gap / 2.0, 0.0, 0.0), Vec3::new(v_rel / 2.0, 0.0, 0.0), r, m.density);
-    p.push(Vec3::new(r + gap / 2.0, 0.0, 0.0), Vec3::new(-v_rel / 2.0, 0.0, 0.0), r, m.density);
+    p.push(
+        Vec3::new(-r - gap / 2.0, 0.0, 0.0),
+        Vec3::new(v_rel / 2.0, 0.0, 0.0),
+        r,
+        m.density,
+    );
+    p.push(
+        Vec3::new(r + gap / 2.0, 0.0, 0.0),
+        Vec3::new(-v_rel / 2.0, 0.0, 0.0),
+        r,
+        m.density,
+    );
     let dem = Dem::new(free_params(dt, m, e), p, None).unwrap();
     let meas = run(
         dem,
@@ -87,12 +108,23 @@ fn pair(m: Material, r: f64, v_rel: f64, e: f64, steps_per_contact: f64) -> (Mea
 }
 
 /// A sphere falling (without gravity) at v onto a rigid floor at z = 0.
-fn on_plane(m: Material, r: f64, v: f64, e: f64, steps_per_contact: f64) -> (Measured, (f64, f64, f64)) {
+fn on_plane(
+    m: Material,
+    r: f64,
+    v: f64,
+    e: f64,
+    steps_per_contact: f64,
+) -> (Measured, (f64, f64, f64)) {
     let e_star = m.young / (1.0 - m.poisson * m.poisson);
     let reference = hertz(e_star, r, mass(&m, r), v);
     let dt = reference.2 / steps_per_contact;
     let mut p = Particles::new();
-    p.push(Vec3::new(0.0, 0.0, r + 2.5 * v * dt), Vec3::new(0.0, 0.0, -v), r, m.density);
+    p.push(
+        Vec3::new(0.0, 0.0, r + 2.5 * v * dt),
+        Vec3::new(0.0, 0.0, -v),
+        r,
+        m.density,
+    );
     let mut params: DemParams = free_params(dt, m, e);
     params.walls.push(PlaneWall::new(Vec3::zeros(), Vec3::z()));
     params.domain_min.z = -0.01;
@@ -103,16 +135,32 @@ fn on_plane(m: Material, r: f64, v: f64, e: f64, steps_per_contact: f64) -> (Mea
 
 fn assert_hertz(name: &str, (m, (d, f, t)): (Measured, (f64, f64, f64))) {
     let rel = |a: f64, b: f64| (a / b - 1.0).abs();
-    assert!(rel(m.delta_max, d) < 0.01, "{name}: δ_max {} vs {d}", m.delta_max);
+    assert!(
+        rel(m.delta_max, d) < 0.01,
+        "{name}: δ_max {} vs {d}",
+        m.delta_max
+    );
     assert!(rel(m.f_max, f) < 0.01, "{name}: F_max {} vs {f}", m.f_max);
-    assert!(rel(m.t_contact, t) < 0.01, "{name}: t_c {} vs {t}", m.t_contact);
+    assert!(
+        rel(m.t_contact, t) < 0.01,
+        "{name}: t_c {} vs {t}",
+        m.t_contact
+    );
     // elastic: the rebound speed equals the impact speed
-    assert!(rel(m.restitution, 1.0) < 1e-3, "{name}: e {}", m.restitution);
+    assert!(
+        rel(m.restitution, 1.0) < 1e-3,
+        "{name}: e {}",
+        m.restitution
+    );
 }
 
 #[test]
 fn hertz_impact_two_glass_spheres() {
-    let glass = Material { density: 2800.0, young: 48e9, poisson: 0.20 };
+    let glass = Material {
+        density: 2800.0,
+        young: 48e9,
+        poisson: 0.20,
+    };
     let out = pair(glass, 0.010, 20.0, 1.0, 50.0);
     // the card's computed values: 274.1 µm, 10.70 kN, 40.3 µs (cross-check)
     assert!((out.1 .0 / 274.1e-6 - 1.0).abs() < 1e-3 && (out.1 .2 / 40.3e-6 - 1.0).abs() < 2e-3);
@@ -121,15 +169,27 @@ fn hertz_impact_two_glass_spheres() {
 
 #[test]
 fn hertz_impact_limestone_and_aluminium_alloy() {
-    let limestone = Material { density: 2500.0, young: 20e9, poisson: 0.25 };
+    let limestone = Material {
+        density: 2500.0,
+        young: 20e9,
+        poisson: 0.25,
+    };
     assert_hertz("limestone", pair(limestone, 0.010, 20.0, 1.0, 50.0));
-    let alloy = Material { density: 2699.0, young: 70e9, poisson: 0.30 };
+    let alloy = Material {
+        density: 2699.0,
+        young: 70e9,
+        poisson: 0.30,
+    };
     assert_hertz("Al alloy on plane", on_plane(alloy, 0.1, 0.2, 1.0, 50.0));
 }
 
 #[test]
 fn hertz_impact_aluminium_oxide_on_plane() {
-    let alox = Material { density: 4000.0, young: 380e9, poisson: 0.23 };
+    let alox = Material {
+        density: 4000.0,
+        young: 380e9,
+        poisson: 0.23,
+    };
     let out = on_plane(alox, 2.5e-3, 3.9, 1.0, 50.0);
     // the card's computed values: 8.09 µm, 615 N, 6.10 µs (cross-check)
     assert!((out.1 .0 / 8.09e-6 - 1.0).abs() < 2e-3 && (out.1 .1 / 615.0 - 1.0).abs() < 2e-3);
@@ -147,15 +207,22 @@ fn realized_restitution(e_star: f64, r: f64, m: f64, v: f64, e: f64, t_c: f64) -
             return 0.0;
         }
         let k = 4.0 / 3.0 * e_star * r.sqrt();
-        let gamma = -2.0 * (5.0f64 / 6.0).sqrt() * beta * (2.0 * e_star * (r * d).sqrt() * m).sqrt();
+        let gamma =
+            -2.0 * (5.0f64 / 6.0).sqrt() * beta * (2.0 * e_star * (r * d).sqrt() * m).sqrt();
         -(k * d.powf(1.5) + gamma * dd).max(0.0) / m
     };
     let h = t_c / 200_000.0;
     let (mut d, mut dd) = (0.0, v);
     loop {
         let (k1d, k1v) = (dd, acc(d, dd));
-        let (k2d, k2v) = (dd + 0.5 * h * k1v, acc(d + 0.5 * h * k1d, dd + 0.5 * h * k1v));
-        let (k3d, k3v) = (dd + 0.5 * h * k2v, acc(d + 0.5 * h * k2d, dd + 0.5 * h * k2v));
+        let (k2d, k2v) = (
+            dd + 0.5 * h * k1v,
+            acc(d + 0.5 * h * k1d, dd + 0.5 * h * k1v),
+        );
+        let (k3d, k3v) = (
+            dd + 0.5 * h * k2v,
+            acc(d + 0.5 * h * k2d, dd + 0.5 * h * k2v),
+        );
         let (k4d, k4v) = (dd + h * k3v, acc(d + h * k3d, dd + h * k3v));
         let nd = d + h / 6.0 * (k1d + 2.0 * k2d + 2.0 * k3d + k4d);
         let ndd = dd + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
@@ -168,17 +235,33 @@ fn realized_restitution(e_star: f64, r: f64, m: f64, v: f64, e: f64, t_c: f64) -
 
 #[test]
 fn realized_restitution_of_repulsive_damped_contact() {
-    let alox = Material { density: 4000.0, young: 380e9, poisson: 0.23 };
+    let alox = Material {
+        density: 4000.0,
+        young: 380e9,
+        poisson: 0.23,
+    };
     let (r, v) = (2.5e-3, 3.9);
     let e_star = alox.young / (1.0 - alox.poisson * alox.poisson);
     let m = mass(&alox, r);
     let t_c = hertz(e_star, r, m, v).2;
     // the card's approximate realized values for the repulsion-only force
-    let card = [(0.2, 0.33), (0.4, 0.47), (0.6, 0.63), (0.8, 0.81), (0.9, 0.90)];
+    let card = [
+        (0.2, 0.33),
+        (0.4, 0.47),
+        (0.6, 0.63),
+        (0.8, 0.81),
+        (0.9, 0.90),
+    ];
     for (e, card_e) in card {
         let reference = realized_restitution(e_star, r, m, v, e, t_c);
-        assert!(reference > e, "cutting the attraction must raise e ({e} → {reference})");
-        assert!((reference - card_e).abs() < 0.015, "ODE e {reference} vs card {card_e}");
+        assert!(
+            reference > e,
+            "cutting the attraction must raise e ({e} → {reference})"
+        );
+        assert!(
+            (reference - card_e).abs() < 0.015,
+            "ODE e {reference} vs card {card_e}"
+        );
         let (meas, _) = on_plane(alox, r, v, e, 50.0);
         assert!(
             (meas.restitution / reference - 1.0).abs() < 0.01,
@@ -187,4 +270,3 @@ fn realized_restitution_of_repulsive_damped_contact() {
         );
     }
 }
-

@@ -5,5 +5,6 @@ pub(crate) mod common;
 mod determinism;
 mod fluid;
 mod fluid_fields;
+mod friction;
 mod impact;
 mod settling;

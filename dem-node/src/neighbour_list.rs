@@ -1,0 +1,184 @@
+//! Verlet neighbour list with per-pair tangential history.
+//!
+//! The list holds every pair whose surfaces were closer than a skin s when it
+//! was built (by the linked cells of [`crate::neighbours`]). It stays complete
+//! while no particle has moved more than s/2 since: two particles approaching
+//! each other close the gap by at most s. The solver checks that each step (an
+//! O(N) sum of squares) and rebuilds only then, so a slow bed pays for binning
+//! and candidate search every few dozen steps rather than every step, and the
+//! per-step force loop visits only a few close pairs per particle.
+//!
+//! The tangential displacement ξ lives beside its pair in the list; a pair that
+//! is not touching has ξ = 0 (history lost on separation: Mindlin no-slip). At a
+//! rebuild the histories of touching pairs are carried over to the new list by
+//! a (lower index → entries) table, [`PairHistory`]. Every step's order is fixed
+//! by the build, so runs are deterministic.
+
+use crate::contact::history::PairHistory;
+use crate::error::DemError;
+use crate::neighbours::CellGrid;
+use crate::params::Vec3;
+
+/// Skin as a fraction of the largest radius. Larger: fewer rebuilds, more
+/// pairs per step; 0.25 r keeps a packed bed at about 3 listed pairs per particle.
+pub const SKIN_FRACTION: f64 = 0.25;
+
+/// One listed pair (a < b) and its history.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ListedPair {
+    pub a: u32,
+    pub b: u32,
+    /// tangential displacement (zero while not touching)
+    pub xi: Vec3,
+    /// touching at the last force evaluation
+    pub touching: bool,
+}
+
+/// Verlet list of near pairs.
+#[derive(Debug, Clone)]
+pub struct NeighbourList {
+    skin: f64,
+    cells: CellGrid,
+    pairs: Vec<ListedPair>,
+    x_ref: Vec<Vec3>,
+    built: bool,
+    builds: u64,
+    carry: PairHistory,
+}
+
+impl NeighbourList {
+    /// List for `n` spheres of largest radius `r_max` in the box `min..max`.
+    pub fn new(min: Vec3, max: Vec3, r_max: f64, n: usize) -> Result<Self, DemError> {
+        let (skin, cell) = if r_max > 0.0 {
+            let s = SKIN_FRACTION * r_max;
+            (s, 2.0 * r_max + s)
+        } else {
+            (0.0, (max - min).max())
+        };
+        Ok(Self {
+            skin,
+            cells: CellGrid::new(min, max, cell, n)?,
+            pairs: Vec::with_capacity(4 * n),
+            x_ref: vec![Vec3::zeros(); n],
+            built: false,
+            builds: 0,
+            carry: PairHistory::new(n),
+        })
+    }
+
+    /// Skin distance s [m].
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// How many times the list was built.
+    pub fn builds(&self) -> u64 {
+        self.builds
+    }
+
+    /// Rebuild if any particle moved more than s/2 since the last build (or there
+    /// was none); true if rebuilt.
+    pub fn update(&mut self, pos: &[Vec3], radius: &[f64]) -> bool {
+        let limit = 0.25 * self.skin * self.skin;
+        if self.built
+            && pos
+                .iter()
+                .zip(&self.x_ref)
+                .all(|(x, r)| (x - r).norm_squared() <= limit)
+        {
+            return false;
+        }
+        self.rebuild(pos, radius);
+        true
+    }
+
+    fn rebuild(&mut self, pos: &[Vec3], radius: &[f64]) {
+        for p in self.pairs.iter().filter(|p| p.touching) {
+            self.carry.store(p.a as usize, p.b as usize, p.xi);
+        }
+        self.carry.begin();
+        self.cells.bin(pos, radius);
+        self.pairs.clear();
+        let (pairs, carry) = (&mut self.pairs, &self.carry);
+        self.cells.for_each_near(self.skin, |a, b| {
+            let xi = carry.previous(a, b);
+            pairs.push(ListedPair {
+                a: a as u32,
+                b: b as u32,
+                xi,
+                touching: xi != Vec3::zeros(),
+            });
+        });
+        self.x_ref.copy_from_slice(pos);
+        self.built = true;
+        self.builds += 1;
+    }
+
+    /// The listed pairs, for the force loop to update ξ and `touching`.
+    pub fn pairs_mut(&mut self) -> &mut [ListedPair] {
+        &mut self.pairs
+    }
+
+    /// Touching pairs of the last force evaluation: (a, b, ξ), a < b.
+    pub fn contacts(&self) -> impl Iterator<Item = (usize, usize, Vec3)> + '_ {
+        self.pairs
+            .iter()
+            .filter(|p| p.touching)
+            .map(|p| (p.a as usize, p.b as usize, p.xi))
+    }
+
+    /// Number of listed pairs.
+    pub fn len(&self) -> usize {
+        self.pairs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(n: usize, gap: f64) -> Vec<Vec3> {
+        (0..n)
+            .map(|i| Vec3::new(i as f64 * (2.0 + gap), 0.0, 0.0))
+            .collect()
+    }
+
+    #[test]
+    fn lists_near_pairs_and_rebuilds_only_after_half_skin() {
+        let r = vec![1.0; 4];
+        let mut pos = row(4, 0.1); // gaps 0.1 < skin 0.25
+        let mut l = NeighbourList::new(Vec3::repeat(-5.0), Vec3::repeat(15.0), 1.0, 4).unwrap();
+        assert!(l.update(&pos, &r));
+        assert_eq!(l.len(), 3);
+        pos[3].x += 0.1; // < s/2 = 0.125: the list still holds
+        assert!(!l.update(&pos, &r));
+        pos[3].x += 0.1;
+        assert!(l.update(&pos, &r));
+        assert_eq!(l.len(), 2, "pair (2, 3) is now 0.3 apart, beyond the skin");
+        assert_eq!(l.builds(), 2);
+    }
+
+    #[test]
+    fn touching_histories_survive_a_rebuild() {
+        let r = vec![1.0; 3];
+        let pos = row(3, -0.01);
+        let mut l = NeighbourList::new(Vec3::repeat(-5.0), Vec3::repeat(15.0), 1.0, 3).unwrap();
+        l.update(&pos, &r);
+        for (k, p) in l.pairs_mut().iter_mut().enumerate() {
+            p.touching = k == 1;
+            p.xi = if k == 1 {
+                Vec3::new(0.0, 1e-6, 0.0)
+            } else {
+                Vec3::zeros()
+            };
+        }
+        let moved: Vec<Vec3> = pos.iter().map(|x| x + Vec3::new(0.0, 0.0, 1.0)).collect();
+        assert!(l.update(&moved, &r));
+        let c: Vec<_> = l.contacts().collect();
+        assert_eq!(c, vec![(1, 2, Vec3::new(0.0, 1e-6, 0.0))]);
+    }
+}
