@@ -206,6 +206,23 @@ impl StepVoidage {
         }
     }
 
+    /// Refuse ε ≤ 0 in any occupied cell when `fluid`'s law needs the voidage.
+    pub fn check(&self, fluid: &FluidProps) -> Result<(), DemError> {
+        if !fluid.drag.uses_voidage() {
+            return Ok(());
+        }
+        for &c in &self.cells {
+            if c != OUTSIDE && !(self.voidage(c as usize) > 0.0) {
+                return Err(DemError::NonPositiveVoidage {
+                    cell: c as usize,
+                    voidage: self.voidage(c as usize),
+                    law: fluid.drag.name(),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Cell of each particle at the last update ([`OUTSIDE`] if none).
     pub fn cells(&self) -> &[u32] {
         &self.cells

@@ -1,7 +1,7 @@
 //! Augur DEM physics library: soft-sphere discrete element method with a
-//! Hertz–Mindlin (no-slip) contact law, plane walls, linked-cell neighbour search,
-//! velocity-Verlet integration and unresolved CFD-DEM fluid–particle coupling on a
-//! structured Cartesian grid.
+//! Hertz–Mindlin (no-slip) contact law, plane walls, Verlet neighbour lists built by
+//! linked cells, velocity-Verlet integration and unresolved CFD-DEM fluid–particle
+//! coupling on a structured Cartesian grid.
 //!
 //! Physics kernels only: no transport, no file I/O, no serialisation. The node
 //! binary (`src/main.rs`) adapts this library to the exchange protocol.
@@ -10,6 +10,13 @@
 //! example with [`insertion::fill_box_lattice`]), create a [`solver::Dem`], call
 //! [`solver::Dem::step`] with the frozen gas fields of the current coupling step,
 //! and [`solver::Dem::particle_fields`] to get what goes back to the gas node.
+
+// `!(x > 0.0)` is written on purpose: unlike `x <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Index loops over several parallel particle arrays read better than zips.
+#![allow(clippy::needless_range_loop)]
+// Units are written in square brackets ([N], [kg/s]), which rustdoc takes for links.
+#![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod contact;
 pub mod coupling;

@@ -2,58 +2,17 @@
 //! Started by the coupler (`dem-node run --case … --run-id … --out …`).
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand};
 use coupler::case::{self, Case, DragLaw as CaseDrag, Insert};
 use coupler::node::{self, NodeBehaviour};
 use coupler::output::{write_particles_vtu, FieldData, PvdCollection};
 use coupler::protocol::fields::{GasFields, DEM_TO_GAS_PER_CELL};
 use coupler::protocol::{Handshake, Role, PROTOCOL_VERSION};
 use coupler::transport::RunConfig;
-use coupler::{exit, signals};
-use dem_node::{fill_box_lattice, ContactPair, CouplingGrid, Dem, DemParams, DragLaw, FluidProps, GasFrozen, Material, Particles, PlaneWall, Vec3};
+use dem_node::{fill_box_lattice, ContactPair, CouplingGrid, Dem, DemParams, DragLaw, FluidProps, GasFrozen, Material, ParticleFields, Particles, PlaneWall, Vec3};
 use std::path::PathBuf;
 
-#[derive(Parser)]
-#[command(name = "dem-node", version, about = "Augur DEM node (started by `coupler run`)")]
-struct Cli {
-    #[command(subcommand)]
-    cmd: Cmd,
-}
-
-#[derive(Subcommand)]
-enum Cmd {
-    /// Serve one coupled run as its DEM node.
-    Run {
-        #[arg(long)]
-        case: PathBuf,
-        #[arg(long)]
-        run_id: String,
-        #[arg(long)]
-        out: PathBuf,
-    },
-}
-
 fn main() {
-    signals::die_with_parent();
-    let cli = match Cli::try_parse() {
-        Ok(c) => c,
-        Err(e) => {
-            let _ = e.print();
-            std::process::exit(if e.use_stderr() { exit::USAGE } else { exit::OK });
-        }
-    };
-    let Cmd::Run { case, run_id, out } = cli.cmd;
-    let code = match serve(&case, &run_id, out) {
-        Ok(()) => exit::OK,
-        Err(e) => {
-            eprintln!("dem-node: error: {e:#}");
-            match e.downcast_ref::<node::NodeError>() {
-                Some(ne) => node::exit_code(ne),
-                None => exit::USAGE,
-            }
-        }
-    };
-    std::process::exit(code);
+    node::node_main("dem-node", serve);
 }
 
 fn serve(case_path: &std::path::Path, run_id: &str, out: PathBuf) -> Result<()> {
@@ -68,6 +27,7 @@ fn serve(case_path: &std::path::Path, run_id: &str, out: PathBuf) -> Result<()> 
     eprintln!("dem-node: {} particles, dt = {} s, {} sub-steps per coupling step", dem.particles().len(), case.dem.dt, case.dem.substeps);
     let n = n_cells.unwrap_or(0);
     let mut node = DemNode {
+        packed: Vec::new(),
         gas: GasFrozen { velocity: vec![Vec3::zeros(); n], pressure_gradient: vec![Vec3::zeros(); n] },
         unpack: GasFields::default(),
         pvd: PvdCollection::new(out.join("particles.pvd")),
@@ -124,6 +84,8 @@ fn particles(c: &Case) -> Result<Particles> {
 }
 
 struct DemNode {
+    /// The last accumulated particle fields, in the protocol's layout.
+    packed: Vec<f64>,
     case: Case,
     dem: Dem,
     gas: GasFrozen,
@@ -169,9 +131,15 @@ impl NodeBehaviour for DemNode {
             self.dem.step(g).map_err(|e| e.to_string())?;
         }
         self.dem.check_finite().map_err(|e| format!("step {step}: {e}"))?;
+        if gas {
+            // Accumulate (and check) the fields here, where a failure is this node's to report.
+            let f = self.dem.try_particle_fields(Some(&self.gas)).map_err(|e| format!("step {step}: coupling fields: {e}"))?;
+            pack(f, &mut self.packed);
+        }
         let s = self.dem.stats();
         let p = self.dem.particles();
-        let mut m = vec![p.vel[0].norm(), p.pos[0].z, s.mean_velocity.z, s.mean_height_z, s.kinetic_energy, s.max_overlap_ratio, s.n_contacts as f64];
+        let (v0, z0) = (p.vel.first().map_or(0.0, |v| v.norm()), p.pos.first().map_or(0.0, |x| x.z));
+        let mut m = vec![v0, z0, s.mean_velocity.z, s.mean_height_z, s.kinetic_energy, s.max_overlap_ratio, s.n_contacts as f64];
         if let Some([lo, hi]) = self.case.monitors.bed_window {
             m.push(window_solid_fraction(p, &self.case, lo, hi));
         }
@@ -179,18 +147,15 @@ impl NodeBehaviour for DemNode {
     }
 
     fn write_fields(&mut self, out: &mut [f64]) {
-        let n = out.len() / DEM_TO_GAS_PER_CELL;
-        // Disjoint field borrows: the frozen gas is read while the DEM accumulates.
-        let gas = if self.case.gas.is_some() { Some(&self.gas) } else { None };
-        let f = self.dem.particle_fields(gas);
-        out[..n].copy_from_slice(&f.voidage);
-        for i in 0..n {
-            for a in 0..3 {
-                out[n + 3 * i + a] = f.particle_velocity[i][a];
-                out[5 * n + 3 * i + a] = f.explicit_source[i][a];
-            }
+        if self.packed.len() != out.len() {
+            // The initial fields (step 0), before any advance. An error here
+            // (voidage ≤ 0 at insertion) leaves NaN in K_sl, which the gas node
+            // refuses with the cell named.
+            self.packed.resize(out.len(), 0.0);
+            let f = self.dem.particle_fields(Some(&self.gas));
+            pack(f, &mut self.packed);
         }
-        out[4 * n..5 * n].copy_from_slice(&f.k_sl);
+        out.copy_from_slice(&self.packed);
     }
 
     fn snapshot(&mut self, step: u64, time: f64) -> Result<(), String> {
@@ -221,4 +186,18 @@ fn window_solid_fraction(p: &Particles, case: &Case, lo: f64, hi: f64) -> f64 {
     let area = (b[0] - a[0]) * (b[1] - a[1]);
     let vol: f64 = (0..p.len()).filter(|&i| p.pos[i].z > lo && p.pos[i].z <= hi).map(|i| 4.0 / 3.0 * std::f64::consts::PI * p.radius[i].powi(3)).sum();
     vol / (area * (hi - lo))
+}
+
+/// Lay out the particle fields as the protocol's DEM → gas message.
+fn pack(f: &ParticleFields, out: &mut Vec<f64>) {
+    let n = f.voidage.len();
+    out.resize(DEM_TO_GAS_PER_CELL * n, 0.0);
+    out[..n].copy_from_slice(&f.voidage);
+    for i in 0..n {
+        for a in 0..3 {
+            out[n + 3 * i + a] = f.particle_velocity[i][a];
+            out[5 * n + 3 * i + a] = f.explicit_source[i][a];
+        }
+    }
+    out[4 * n..5 * n].copy_from_slice(&f.k_sl);
 }

@@ -19,6 +19,12 @@ use crate::params::Vec3;
 /// Upper bound on the number of cells (memory: 12 bytes each).
 const MAX_CELLS: usize = 1 << 22;
 
+/// Cell budget for `n` particles: 16 cells a particle (at least 4096), so a
+/// mostly empty domain gets larger cells instead of memory it never uses.
+fn cell_budget(n: usize) -> usize {
+    n.saturating_mul(16).clamp(4096, MAX_CELLS)
+}
+
 /// The 13 forward neighbour offsets: (dz > 0) or (dz = 0, dy > 0) or (dz = dy = 0, dx > 0).
 const FORWARD: [[i64; 3]; 13] = {
     let mut out = [[0i64; 3]; 13];
@@ -78,7 +84,7 @@ impl CellGrid {
         let mut cell = min_cell;
         let dims = loop {
             let d = [0, 1, 2].map(|a| ((ext[a] / cell).floor() as usize).max(1));
-            if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= MAX_CELLS {
+            if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= cell_budget(n) {
                 break d;
             }
             cell *= 1.25;
@@ -252,6 +258,12 @@ mod tests {
     fn huge_domain_caps_cell_count() {
         let g = CellGrid::new(Vec3::zeros(), Vec3::repeat(100.0), 1e-3, 10).unwrap();
         let [a, b, c] = g.dims();
-        assert!(a * b * c <= MAX_CELLS);
+        assert!(a * b * c <= cell_budget(10));
+        let g = CellGrid::new(Vec3::zeros(), Vec3::repeat(0.1), 1e-3, 100_000).unwrap();
+        assert_eq!(
+            g.dims(),
+            [100, 100, 100],
+            "a dense grid keeps the requested cell size"
+        );
     }
 }

@@ -55,7 +55,8 @@ impl Material {
                 ),
             ));
         }
-        if !(self.density > 0.0 && self.density.is_finite()) && !allow_rigid {
+        let density_ok = self.density > 0.0 && self.density.is_finite();
+        if !allow_rigid && !density_ok {
             return Err(DemError::invalid(
                 format!("{name}.density"),
                 format!("density must be positive and finite, got {}", self.density),
@@ -213,7 +214,8 @@ impl DemParams {
         self.particle_wall.validate("particle_wall")?;
         for (w, wall) in self.walls.iter().enumerate() {
             let len = wall.normal.norm();
-            if !wall.point.iter().all(|x| x.is_finite()) || !((len - 1.0).abs() < 1e-9) {
+            let unit = (len - 1.0).abs() < 1e-9; // false for NaN
+            if !wall.point.iter().all(|x| x.is_finite()) || !unit {
                 return Err(DemError::invalid(
                     format!("walls[{w}]"),
                     format!("point must be finite and normal of unit length, |n| = {len}"),

@@ -31,6 +31,7 @@ use crate::contact::hertz_mindlin::{hertz_mindlin, HmCoeffs};
 use crate::coupling::{
     self, CouplingGrid, FieldScratch, GasFrozen, ParticleFields, StepVoidage, OUTSIDE,
 };
+use crate::drag;
 use crate::error::DemError;
 use crate::neighbour_list::NeighbourList;
 use crate::params::{DemParams, EffectiveModuli, FluidProps, Vec3};
@@ -128,7 +129,10 @@ impl Dem {
     }
 
     /// Advance one DEM step of `params.dt` with the gas frozen at `gas`
-    /// (`None`: no fluid forces this step).
+    /// (`None`: no fluid forces this step). Input errors (gas field sizes,
+    /// ε ≤ 0) are found before the state changes; a particle leaving the domain
+    /// or a non-finite value is reported with the state of that step, which is
+    /// not meant to be continued.
     pub fn step(&mut self, gas: Option<&GasFrozen>) -> Result<(), DemError> {
         let fluid = self.fluid_context(gas)?;
         if !self.forces_ready {
@@ -138,11 +142,14 @@ impl Dem {
             self.forces_ready = true;
         }
         let dt = self.params.dt;
-        if let (Some(_), Some(g)) = (fluid, &self.grid) {
+        if let (Some((f, _)), Some(g)) = (fluid, &self.grid) {
             self.step_voidage.update(g, &self.p.pos, &self.p.radius);
+            // before any state changes: both kicks only see cells occupied now
+            // (or empty ones, ε = 1)
+            self.step_voidage.check(&f)?;
             self.pcell.copy_from_slice(self.step_voidage.cells());
         }
-        self.kick(0.5 * dt, fluid)?;
+        self.kick(0.5 * dt, fluid);
         for (x, v) in self.p.pos.iter_mut().zip(&self.p.vel) {
             *x += v * dt;
         }
@@ -152,7 +159,7 @@ impl Dem {
         }
         self.predict_velocities(0.5 * dt);
         self.compute_forces(dt);
-        self.kick(0.5 * dt, fluid)?;
+        self.kick(0.5 * dt, fluid);
         self.time += dt;
         self.steps += 1;
         Ok(())
@@ -255,8 +262,9 @@ impl Dem {
         Ok(Some((fluid, gas)))
     }
 
-    /// Half kick of length `h` (see the module doc for the implicit drag).
-    fn kick(&mut self, h: f64, fluid: Option<(FluidProps, &GasFrozen)>) -> Result<(), DemError> {
+    /// Half kick of length `h` (see the module doc for the implicit drag). The
+    /// voidage was checked at the start of the step.
+    fn kick(&mut self, h: f64, fluid: Option<(FluidProps, &GasFrozen)>) {
         let p = &mut self.p;
         for i in 0..p.vel.len() {
             let inv_m = self.inv_mass[i];
@@ -266,14 +274,10 @@ impl Dem {
                 Some((f, gas)) if self.pcell[i] != OUTSIDE => {
                     let c = self.pcell[i] as usize;
                     let u_g = gas.velocity[c];
+                    let eps = self.step_voidage.voidage(c);
+                    let slip = (u_g - v).norm();
                     let d = 2.0 * p.radius[i];
-                    let beta = coupling::particle_beta(
-                        &f,
-                        c,
-                        self.step_voidage.voidage(c),
-                        d,
-                        (u_g - v).norm(),
-                    )?;
+                    let beta = drag::beta_p(f.drag, f.density, f.viscosity, d, eps, slip);
                     a -= gas.pressure_gradient[c] * (self.volume[i] * inv_m);
                     let bm = beta * inv_m;
                     v = (v + (a + u_g * bm) * h) / (1.0 + h * bm);
@@ -283,7 +287,6 @@ impl Dem {
             p.vel[i] = v;
             p.omega[i] += p.torque[i] * (self.inv_inertia[i] * h);
         }
-        Ok(())
     }
 
     /// v* = v + h F/m, ω* = ω + h T/I with the forces still of the step start.
@@ -335,16 +338,19 @@ impl Dem {
             let delta = ra + rb - dist;
             let r_star = ra * rb / (ra + rb);
             let m_star = mass[a] * mass[b] / (mass[a] + mass[b]);
-            // contact points at x_a − r_a n and x_b + r_b n
-            let slip = (vel[a] - vel[b] - (omega[a] * ra + omega[b] * rb).cross(&n)) * dt_hist;
-            let v_rel = vel_d[a] - vel_d[b] - (omega_d[a] * ra + omega_d[b] * rb).cross(&n);
+            // one contact point for both, at x_a − ℓ_a n = x_b + ℓ_b n with the
+            // lever arms ℓ = r − δ/2 (ℓ_a + ℓ_b = distance): the torques then
+            // conserve angular momentum exactly, which full radii would not
+            let (la, lb) = (ra - 0.5 * delta, rb - 0.5 * delta);
+            let slip = (vel[a] - vel[b] - (omega[a] * la + omega[b] * lb).cross(&n)) * dt_hist;
+            let v_rel = vel_d[a] - vel_d[b] - (omega_d[a] * la + omega_d[b] * lb).cross(&n);
             let f = hertz_mindlin(c, delta, r_star, m_star, &n, &v_rel, &slip, &mut pair.xi);
             force[a] += f.force;
             force[b] -= f.force;
-            // T = (−r n) × F_t on a; on b, (r_b n) × (−F_t): the same sign
+            // T = (−ℓ_a n) × F_t on a; on b, (ℓ_b n) × (−F_t): the same sign
             let nxf = n.cross(&f.tangential);
-            torque[a] -= nxf * ra;
-            torque[b] -= nxf * rb;
+            torque[a] -= nxf * la;
+            torque[b] -= nxf * lb;
             tally.add_pair(delta / ra.min(rb));
         }
         add_wall_forces(

@@ -53,14 +53,15 @@ impl WallHistory {
 }
 
 /// Add the wall contact forces and torques of the listed near pairs (see
-/// [`WallHistory::rebuild`]) to `p.force` and `p.torque`. The tangential history advances by the contact-point slip
-/// (v − r ω × n)·`dt_hist` with the particle's current (half-step) velocities
-/// (`dt_hist` = 0: evaluate only); the dampers see the velocities `vel_damp`,
-/// `omega_damp` (the solver's end-of-step prediction).
+/// [`WallHistory::rebuild`]) to `p.force` and `p.torque`. The tangential
+/// history advances by the contact-point slip (v − ℓ ω × n)·`dt_hist` with the
+/// particle's current (half-step) velocities (`dt_hist` = 0: evaluate only); the
+/// dampers see the velocities `vel_damp`, `omega_damp` (the solver's
+/// end-of-step prediction).
 ///
 /// A sphere of radius r with centre at signed distance d from the plane overlaps
 /// it by δ = r − d when δ > 0; the normal is the wall normal. The contact point
-/// is taken at x − r n.
+/// is taken at x − ℓ n with the lever arm ℓ = r − δ/2, as for particle pairs.
 #[allow(clippy::too_many_arguments)]
 pub fn add_wall_forces(
     walls: &[PlaneWall],
@@ -84,11 +85,12 @@ pub fn add_wall_forces(
             continue;
         }
         let n = wall.normal;
-        let slip = (p.vel[i] - p.omega[i].cross(&n) * r) * dt_hist;
-        let v_rel = vel_damp[i] - omega_damp[i].cross(&n) * r;
+        let arm = r - 0.5 * delta;
+        let slip = (p.vel[i] - p.omega[i].cross(&n) * arm) * dt_hist;
+        let v_rel = vel_damp[i] - omega_damp[i].cross(&n) * arm;
         let f = hertz_mindlin(c, delta, r, p.mass[i], &n, &v_rel, &slip, slot);
         p.force[i] += f.force;
-        p.torque[i] -= n.cross(&f.tangential) * r;
+        p.torque[i] -= n.cross(&f.tangential) * arm;
         tally.add_wall(delta / r);
     }
 }
@@ -148,7 +150,7 @@ mod tests {
 
     #[test]
     fn spinning_sphere_gets_friction_and_opposing_torque() {
-        // spinning about +y on a floor: the contact point moves at v_c = −r ω × n = −x r ω
+        // spinning about +y on a floor: the contact point moves at v_c = −ℓ ω × n = −x ℓ ω
         let c = coeffs(0.5);
         let floor = [PlaneWall::new(Vec3::zeros(), Vec3::z())];
         let mut p = one(1e-3 - 1e-5, Vec3::zeros(), Vec3::new(0.0, 100.0, 0.0));
@@ -157,14 +159,14 @@ mod tests {
         let mut t = ContactTally::default();
         let (v, w) = (p.vel.clone(), p.omega.clone());
         add_wall_forces(&floor, &c, &mut p, &v, &w, &mut h, 1e-6, &mut t);
-        let v_c = -Vec3::new(0.0, 100.0, 0.0).cross(&Vec3::z()) * 1e-3;
+        let v_c = -Vec3::new(0.0, 100.0, 0.0).cross(&Vec3::z()) * (1e-3 - 0.5e-5);
         assert!(v_c.x < 0.0);
         // friction opposes the contact-point slip, the torque opposes the spin
         assert!(p.force[0].x > 0.0);
         assert!(p.torque[0].y < 0.0);
-        // torque = (−r n) × F_t exactly
+        // torque = (−ℓ n) × F_t exactly, lever arm ℓ = r − δ/2
         let ft = Vec3::new(p.force[0].x, p.force[0].y, 0.0);
-        let expect = (-Vec3::z() * 1e-3).cross(&ft);
+        let expect = (-Vec3::z() * (1e-3 - 0.5e-5)).cross(&ft);
         assert!((p.torque[0] - expect).norm() < 1e-15 * expect.norm());
     }
 }

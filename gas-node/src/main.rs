@@ -2,58 +2,17 @@
 //! protocol. Started by the coupler (`gas-node run --case … --run-id … --out …`).
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand};
 use coupler::case::{self, Boundary as CaseBoundary, Case, Schedule as CaseSchedule};
 use coupler::node::{self, NodeBehaviour};
 use coupler::output::{write_grid_vtu, FieldData, PvdCollection};
 use coupler::protocol::fields::{DemFields, GasFields};
 use coupler::protocol::{GridSpec, Handshake, Role, PROTOCOL_VERSION};
 use coupler::transport::RunConfig;
-use coupler::{exit, signals};
 use gas_node::{Algorithm, Boundary, GasParams, GasSolver, Grid, ParticleInput, Schedule};
 use std::path::PathBuf;
 
-#[derive(Parser)]
-#[command(name = "gas-node", version, about = "Augur gas node (started by `coupler run`)")]
-struct Cli {
-    #[command(subcommand)]
-    cmd: Cmd,
-}
-
-#[derive(Subcommand)]
-enum Cmd {
-    /// Serve one coupled run as its gas node.
-    Run {
-        #[arg(long)]
-        case: PathBuf,
-        #[arg(long)]
-        run_id: String,
-        #[arg(long)]
-        out: PathBuf,
-    },
-}
-
 fn main() {
-    signals::die_with_parent();
-    let cli = match Cli::try_parse() {
-        Ok(c) => c,
-        Err(e) => {
-            let _ = e.print();
-            std::process::exit(if e.use_stderr() { exit::USAGE } else { exit::OK });
-        }
-    };
-    let Cmd::Run { case, run_id, out } = cli.cmd;
-    let code = match serve(&case, &run_id, out) {
-        Ok(()) => exit::OK,
-        Err(e) => {
-            eprintln!("gas-node: error: {e:#}");
-            match e.downcast_ref::<node::NodeError>() {
-                Some(ne) => node::exit_code(ne),
-                None => exit::USAGE,
-            }
-        }
-    };
-    std::process::exit(code);
+    node::node_main("gas-node", serve);
 }
 
 fn serve(case_path: &std::path::Path, run_id: &str, out: PathBuf) -> Result<()> {

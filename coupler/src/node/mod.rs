@@ -3,6 +3,9 @@
 //! handshake, the step loop of the schedule in [`crate::protocol`], liveness
 //! checks and failure reports. Only this file knows the node's call order.
 
+mod cli;
+pub use cli::{node_main, NodeCli, NodeCmd};
+
 use crate::protocol::{Command, Failure, Handshake, Report, Role};
 use crate::signals;
 use crate::transport::{Endpoint, RunConfig, TransportError};

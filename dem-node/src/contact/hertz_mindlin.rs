@@ -76,6 +76,7 @@ pub struct ContactForce {
 ///   so that the stored spring plus the damper give exactly μ F_n when the pair
 ///   slides (LIGGGHTS' choice).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn hertz_mindlin(
     c: &HmCoeffs,
     delta: f64,

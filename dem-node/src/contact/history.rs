@@ -1,14 +1,13 @@
-//! Tangential contact history of particle pairs, without a hash map.
+//! Table of pair histories keyed by the pair, without a hash map: the carrier
+//! of tangential displacements from one Verlet list to the next
+//! ([`crate::neighbour_list`]).
 //!
-//! A pair (a, b) is keyed by its lower index a. Contacts of the current force
-//! evaluation are appended in discovery order (`new`); at the start of the next
-//! evaluation they are regrouped by a counting sort on a into a compact
-//! compressed-row table (`old`), where the lookup of (a, b) scans only a's few
-//! entries. The table is a few bytes per contact and stays in cache, unlike
-//! fixed per-particle slots; the sort is O(N + contacts). A pair absent from the
-//! latest evaluation has lost contact and its history is gone (the Mindlin
-//! no-slip model's rule). After the first steps nothing is allocated: the
-//! vectors keep their capacity.
+//! A pair (a, b) is keyed by its lower index a. Entries are appended in
+//! discovery order (`new`); [`PairHistory::begin`] regroups them by a counting
+//! sort on a into a compact compressed-row table (`old`), where the lookup of
+//! (a, b) scans only a's few entries. The table is a few bytes per contact and
+//! the sort is O(N + contacts); there is no per-particle capacity limit. After
+//! the first uses nothing is allocated: the vectors keep their capacity.
 
 use crate::params::Vec3;
 

@@ -118,7 +118,7 @@ fn schiller_naumann_settling_card() {
         if k < checks.len() && s == checks[k] {
             let v = -dem.particles().vel[0].z;
             assert!(
-                (v / reference[k] - 1.0).abs() < 0.02,
+                (v / reference[k] - 1.0).abs() < 0.005,
                 "t = {}: {v} vs {}",
                 dem.time(),
                 reference[k]
@@ -128,7 +128,8 @@ fn schiller_naumann_settling_card() {
     }
     let v_t = terminal_speed();
     let v = -dem.particles().vel[0].z;
-    assert!((v / v_t - 1.0).abs() < 0.005, "terminal {v} vs {v_t}");
+    // the card asks 0.5 %; 1e-4 also catches a missing buoyancy (ρ_f/ρ_p = 0.3 %)
+    assert!((v / v_t - 1.0).abs() < 1e-4, "terminal {v} vs {v_t}");
     assert!(dem.particles().vel[0].xy().norm() < 1e-15);
 }
 
@@ -145,7 +146,7 @@ fn implicit_drag_is_stable_at_huge_steps() {
         assert!(v >= prev - 1e-12, "speed must rise monotonically");
         prev = v;
     }
-    assert!((prev / v_t - 1.0).abs() < 0.005, "{prev} vs {v_t}");
+    assert!((prev / v_t - 1.0).abs() < 1e-4, "{prev} vs {v_t}");
 }
 
 #[test]

@@ -214,6 +214,9 @@ fn inconsistent_gas_input_is_reported() {
         }) => assert!(voidage < 0.0),
         other => panic!("expected NonPositiveVoidage, got {other:?}"),
     }
+    // refused before anything moved
+    let now = dem.particles();
+    assert_eq!((&now.pos, &now.vel, dem.time()), (&q.pos, &q.vel, 0.0));
     // Schiller–Naumann ignores the voidage, so the same state is fine
     let mut dem = Dem::new(
         params(Some(DragLaw::SchillerNaumann)),

@@ -270,3 +270,63 @@ fn realized_restitution_of_repulsive_damped_contact() {
         );
     }
 }
+
+#[test]
+fn oblique_frictional_impact_conserves_linear_and_angular_momentum() {
+    // off-centre collision with spin: friction and torques act, no external force
+    let glass = Material {
+        density: 2800.0,
+        young: 48e9,
+        poisson: 0.20,
+    };
+    let r = 0.01;
+    let mut p = Particles::new();
+    p.push(
+        Vec3::new(-0.0095, -0.004, 0.0),
+        Vec3::new(1.0, 0.3, 0.0),
+        r,
+        glass.density,
+    );
+    p.push(
+        Vec3::new(0.0095, 0.004, 0.001),
+        Vec3::new(-1.0, 0.0, 0.2),
+        r,
+        glass.density,
+    );
+    p.omega[0] = Vec3::new(0.0, 20.0, -50.0);
+    let momenta = |p: &Particles| {
+        let mut lin = Vec3::zeros();
+        let mut ang = Vec3::zeros();
+        for i in 0..2 {
+            lin += p.vel[i] * p.mass[i];
+            ang += p.pos[i].cross(&(p.vel[i] * p.mass[i])) + p.omega[i] * p.inertia[i];
+        }
+        (lin, ang)
+    };
+    let (lin0, ang0) = momenta(&p);
+    let e_star = 1.0 / (2.0 * (1.0 - 0.04) / glass.young);
+    let t_c = hertz(e_star, r / 2.0, mass(&glass, r) / 2.0, 2.0).2;
+    let mut dem = Dem::new(free_params(t_c / 100.0, glass, 0.5), p, None).unwrap();
+    let ke0 = dem.stats().kinetic_energy;
+    let mut touched = false;
+    for _ in 0..2000 {
+        dem.step(None).unwrap();
+        touched |= dem.stats().n_contacts > 0;
+    }
+    assert!(
+        touched && dem.stats().n_contacts == 0,
+        "the spheres must collide and separate"
+    );
+    let (lin, ang) = momenta(dem.particles());
+    assert!(
+        (lin - lin0).norm() < 1e-14 * lin0.norm().max(1e-3),
+        "{lin} vs {lin0}"
+    );
+    assert!((ang - ang0).norm() < 1e-12 * ang0.norm(), "{ang} vs {ang0}");
+    assert!(
+        dem.stats().kinetic_energy < ke0,
+        "a damped collision dissipates"
+    );
+    // friction changed the spins
+    assert!((dem.particles().omega[1]).norm() > 1.0);
+}
