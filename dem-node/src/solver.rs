@@ -5,11 +5,13 @@
 //!    previous step's end (the very first step evaluates them first);
 //! 2. drift x ← x + dt v, then the domain and finiteness check;
 //! 3. forces at the new positions; the tangential history advances by the
-//!    contact-point slip over the step, v_{n+½}·dt (midpoint, second order), and
-//!    the dampers use the predicted end-of-step velocity
-//!    v* = v_{n+½} + (dt/2) F(t)/m (ω likewise). Damping with the half-step
-//!    velocity alone lags by dt/2 and makes the realized restitution first-order
-//!    in dt (1.3 % low at t_c/50 for e = 0.2); the prediction removes that lag.
+//!    contact-point slip over the step, v_{n+½}·dt (midpoint, second order). The
+//!    dampers are implicit ([`crate::contact::damping`]): explicit, they
+//!    overshoot in a packed bed at a quarter of the Rayleigh step, and the bed
+//!    rattles instead of resting. The normal damper sees the predicted
+//!    end-of-step velocity v* = v_{n+½} + (dt/2) (F − F_damp)(t)/m, as damping
+//!    with the half-step velocity alone lags by dt/2 and makes the realized
+//!    restitution first-order in dt (1.3 % low at t_c/50 for e = 0.2).
 //! 4. second half kick with the new forces.
 //!
 //! Fluid forces (when gas fields are given) are re-sampled in each half kick at
@@ -27,6 +29,7 @@
 //!
 //! Everything runs in fixed sequential order, so runs are bit-reproducible.
 
+use crate::contact::damping::Dampers;
 use crate::contact::hertz_mindlin::{hertz_mindlin, HmCoeffs};
 use crate::coupling::{
     self, CouplingGrid, FieldScratch, GasFrozen, ParticleFields, StepVoidage, OUTSIDE,
@@ -53,9 +56,8 @@ pub struct Dem {
     inv_mass: Vec<f64>,
     inv_inertia: Vec<f64>,
     volume: Vec<f64>,
-    /// predicted end-of-step velocities for the dampers
-    vel_damp: Vec<Vec3>,
-    omega_damp: Vec<Vec3>,
+    /// predicted velocities, forces and rates of the implicit dampers
+    dampers: Dampers,
     time: f64,
     steps: u64,
     forces_ready: bool,
@@ -112,8 +114,7 @@ impl Dem {
             inv_mass: particles.mass.iter().map(|m| 1.0 / m).collect(),
             inv_inertia: particles.inertia.iter().map(|i| 1.0 / i).collect(),
             volume: particles.radius.iter().map(|&r| sphere_volume(r)).collect(),
-            vel_damp: particles.vel.clone(),
-            omega_damp: particles.omega.clone(),
+            dampers: Dampers::new(&particles.vel, params.dt),
             time: 0.0,
             steps: 0,
             forces_ready: false,
@@ -136,8 +137,7 @@ impl Dem {
     pub fn step(&mut self, gas: Option<&GasFrozen>) -> Result<(), DemError> {
         let fluid = self.fluid_context(gas)?;
         if !self.forces_ready {
-            self.vel_damp.copy_from_slice(&self.p.vel);
-            self.omega_damp.copy_from_slice(&self.p.omega);
+            self.dampers.vel.copy_from_slice(&self.p.vel);
             self.compute_forces(0.0);
             self.forces_ready = true;
         }
@@ -157,7 +157,7 @@ impl Dem {
         if let (Some(_), Some(g)) = (fluid, &self.grid) {
             coupling::locate(g, &self.p.pos, &mut self.pcell);
         }
-        self.predict_velocities(0.5 * dt);
+        self.dampers.predict(&self.p, &self.inv_mass);
         self.compute_forces(dt);
         self.kick(0.5 * dt, fluid);
         self.time += dt;
@@ -289,15 +289,6 @@ impl Dem {
         }
     }
 
-    /// v* = v + h F/m, ω* = ω + h T/I with the forces still of the step start.
-    fn predict_velocities(&mut self, h: f64) {
-        let p = &self.p;
-        for i in 0..p.vel.len() {
-            self.vel_damp[i] = p.vel[i] + p.force[i] * (self.inv_mass[i] * h);
-            self.omega_damp[i] = p.omega[i] + p.torque[i] * (self.inv_inertia[i] * h);
-        }
-    }
-
     /// Gravity plus all contact forces and torques at the current state;
     /// tangential histories advance by the slip over `dt_hist` (0 for the
     /// initial evaluation).
@@ -315,7 +306,8 @@ impl Dem {
         let mut tally = ContactTally::default();
         let (pos, vel, omega, radius, mass) = (&p.pos, &p.vel, &p.omega, &p.radius, &p.mass);
         let (force, torque) = (&mut p.force, &mut p.torque);
-        let (vel_d, omega_d) = (&self.vel_damp, &self.omega_damp);
+        let (inv_m, inv_i, dmp) = (&self.inv_mass, &self.inv_inertia, &mut self.dampers);
+        dmp.begin();
         let c = &self.pp;
         for pair in self.list.pairs_mut() {
             let (a, b) = (pair.a as usize, pair.b as usize);
@@ -342,27 +334,29 @@ impl Dem {
             // lever arms ℓ = r − δ/2 (ℓ_a + ℓ_b = distance): the torques then
             // conserve angular momentum exactly, which full radii would not
             let (la, lb) = (ra - 0.5 * delta, rb - 0.5 * delta);
-            let slip = (vel[a] - vel[b] - (omega[a] * la + omega[b] * lb).cross(&n)) * dt_hist;
-            let v_rel = vel_d[a] - vel_d[b] - (omega_d[a] * la + omega_d[b] * lb).cross(&n);
-            let f = hertz_mindlin(c, delta, r_star, m_star, &n, &v_rel, &slip, &mut pair.xi);
+            let u = vel[a] - vel[b] - (omega[a] * la + omega[b] * lb).cross(&n);
+            let vn = (dmp.vel[a] - dmp.vel[b]).dot(&n);
+            // the dampers relax the relative motion through both bodies' inertia
+            let inv_m_ab = inv_m[a] + inv_m[b];
+            let compliance = [inv_m_ab, inv_m_ab + la * la * inv_i[a] + lb * lb * inv_i[b]];
+            let ctx = dmp.context(compliance, dmp.rates.pair(a, b));
+            let xi = &mut pair.xi;
+            let f = hertz_mindlin(c, delta, r_star, m_star, &n, vn, &u, dt_hist, &ctx, xi);
             force[a] += f.force;
             force[b] -= f.force;
+            dmp.force[a] += f.damping;
+            dmp.force[b] -= f.damping;
+            dmp.rates.add(a, f.rates);
+            dmp.rates.add(b, f.rates);
             // T = (−ℓ_a n) × F_t on a; on b, (ℓ_b n) × (−F_t): the same sign
             let nxf = n.cross(&f.tangential);
             torque[a] -= nxf * la;
             torque[b] -= nxf * lb;
             tally.add_pair(delta / ra.min(rb));
         }
-        add_wall_forces(
-            &self.params.walls,
-            &self.pw,
-            p,
-            vel_d,
-            omega_d,
-            &mut self.wall_history,
-            dt_hist,
-            &mut tally,
-        );
+        let (walls, hist) = (&self.params.walls, &mut self.wall_history);
+        add_wall_forces(walls, &self.pw, p, dmp, hist, dt_hist, &mut tally);
+        dmp.rates.finish();
         self.tally = tally;
     }
 }

@@ -5,6 +5,7 @@
 //! a floor) the particle × wall loop is cheaper than any search. Each
 //! (particle, wall) pair owns one history slot, reset to zero when not touching.
 
+use crate::contact::damping::Dampers;
 use crate::contact::hertz_mindlin::{hertz_mindlin, HmCoeffs};
 use crate::params::{PlaneWall, Vec3};
 use crate::particles::Particles;
@@ -53,22 +54,23 @@ impl WallHistory {
 }
 
 /// Add the wall contact forces and torques of the listed near pairs (see
-/// [`WallHistory::rebuild`]) to `p.force` and `p.torque`. The tangential
-/// history advances by the contact-point slip (v − ℓ ω × n)·`dt_hist` with the
-/// particle's current (half-step) velocities (`dt_hist` = 0: evaluate only); the
-/// dampers see the velocities `vel_damp`, `omega_damp` (the solver's
-/// end-of-step prediction).
+/// [`WallHistory::rebuild`]) to `p.force` and `p.torque`, and their dampers'
+/// share and rates to `dampers`. The tangential history and damper see the
+/// contact-point velocity v − ℓ ω × n of the particle's current (half-step)
+/// velocities, the history advancing by it times `dt_hist` (0: evaluate only);
+/// the normal damper sees the normal part of `dampers.vel` (the solver's
+/// end-of-step prediction). The wall does not move: only the sphere's
+/// compliances 1/m and ℓ²/I and its own rate bounds enter the implicit dampers
+/// ([`crate::contact::damping`]).
 ///
 /// A sphere of radius r with centre at signed distance d from the plane overlaps
 /// it by δ = r − d when δ > 0; the normal is the wall normal. The contact point
 /// is taken at x − ℓ n with the lever arm ℓ = r − δ/2, as for particle pairs.
-#[allow(clippy::too_many_arguments)]
 pub fn add_wall_forces(
     walls: &[PlaneWall],
     c: &HmCoeffs,
     p: &mut Particles,
-    vel_damp: &[Vec3],
-    omega_damp: &[Vec3],
+    dampers: &mut Dampers,
     hist: &mut WallHistory,
     dt_hist: f64,
     tally: &mut ContactTally,
@@ -86,11 +88,16 @@ pub fn add_wall_forces(
         }
         let n = wall.normal;
         let arm = r - 0.5 * delta;
-        let slip = (p.vel[i] - p.omega[i].cross(&n) * arm) * dt_hist;
-        let v_rel = vel_damp[i] - omega_damp[i].cross(&n) * arm;
-        let f = hertz_mindlin(c, delta, r, p.mass[i], &n, &v_rel, &slip, slot);
+        let u = p.vel[i] - p.omega[i].cross(&n) * arm;
+        let vn = dampers.vel[i].dot(&n);
+        let inv_m = 1.0 / p.mass[i];
+        let compliance = [inv_m, inv_m + arm * arm / p.inertia[i]];
+        let ctx = dampers.context(compliance, dampers.rates.body(i));
+        let f = hertz_mindlin(c, delta, r, p.mass[i], &n, vn, &u, dt_hist, &ctx, slot);
         p.force[i] += f.force;
         p.torque[i] -= n.cross(&f.tangential) * arm;
+        dampers.force[i] += f.damping;
+        dampers.rates.add(i, f.rates);
         tally.add_wall(delta / r);
     }
 }
@@ -131,8 +138,8 @@ mod tests {
         let mut h = WallHistory::new(1, 1);
         h.rebuild(&floor, &p.pos, &p.radius, 1e-4);
         let mut t = ContactTally::default();
-        let (v, w) = (p.vel.clone(), p.omega.clone());
-        add_wall_forces(&floor, &c, &mut p, &v, &w, &mut h, 1e-6, &mut t);
+        let mut d = Dampers::new(&p.vel, 1e-6);
+        add_wall_forces(&floor, &c, &mut p, &mut d, &mut h, 1e-6, &mut t);
         let expect = 4.0 / 3.0 * c.e_star * 1e-3f64.sqrt() * delta.powf(1.5);
         assert!((p.force[0].z - expect).abs() < 1e-12 * expect);
         assert_eq!(t.walls, 1);
@@ -142,8 +149,8 @@ mod tests {
         h.xi[0] = Vec3::x();
         h.rebuild(&floor, &q.pos, &q.radius, 1e-4);
         assert!(h.near.is_empty(), "2 mm centre height is beyond the skin");
-        let (v, w) = (q.vel.clone(), q.omega.clone());
-        add_wall_forces(&floor, &c, &mut q, &v, &w, &mut h, 1e-6, &mut t);
+        let mut d = Dampers::new(&q.vel, 1e-6);
+        add_wall_forces(&floor, &c, &mut q, &mut d, &mut h, 1e-6, &mut t);
         assert_eq!(q.force[0], Vec3::zeros());
         assert_eq!(h.get(0, 0), Vec3::zeros());
     }
@@ -157,8 +164,8 @@ mod tests {
         let mut h = WallHistory::new(1, 1);
         h.rebuild(&floor, &p.pos, &p.radius, 1e-4);
         let mut t = ContactTally::default();
-        let (v, w) = (p.vel.clone(), p.omega.clone());
-        add_wall_forces(&floor, &c, &mut p, &v, &w, &mut h, 1e-6, &mut t);
+        let mut d = Dampers::new(&p.vel, 1e-6);
+        add_wall_forces(&floor, &c, &mut p, &mut d, &mut h, 1e-6, &mut t);
         let v_c = -Vec3::new(0.0, 100.0, 0.0).cross(&Vec3::z()) * (1e-3 - 0.5e-5);
         assert!(v_c.x < 0.0);
         // friction opposes the contact-point slip, the torque opposes the spin

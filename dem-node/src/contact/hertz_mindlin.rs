@@ -6,12 +6,18 @@
 //! - damping γ = −2 √(5/6) β √(S m*) with β = ln e / √(ln² e + π²), for S = S_n, S_t,
 //! - Coulomb limit |F_t| ≤ μ F_n.
 //!
+//! Both dampers are integrated implicitly, γ → γ / (1 + (dt/2) ρ)
+//! ([`super::damping`]): explicit, they overshoot once their relaxation rate
+//! exceeds the step's, which the tangential damper of a packed bed reaches at a
+//! quarter of the Rayleigh step (the bed then rattles and never comes to rest).
+//!
 //! The normal force is limited to repulsion (F_n ≥ 0): a separating pair is not
 //! glued by the dashpot. That raises the realized restitution above the requested
 //! one for e < 1 (the card lists the values; `validation::impact` checks them).
 //! Validity: small overlaps δ ≪ R* (Hertz), elastic spheres, rate-independent
 //! friction; the damping form is empirical (Tsuji-type, γ ∝ δ^¼).
 
+use super::damping::DamperContext;
 use crate::params::{ContactPair, EffectiveModuli, Vec3};
 use std::f64::consts::PI;
 
@@ -60,21 +66,30 @@ pub struct ContactForce {
     pub tangential: Vec3,
     /// Normal force magnitude F_n ≥ 0 [N].
     pub normal: f64,
+    /// The dampers' share of `force` [N]: the normal force less its elastic
+    /// part, plus the tangential damper while the pair sticks.
+    pub damping: Vec3,
+    /// Relaxation rates [c_n, c_t] of the dampers that act [1/s] (0 for a damper
+    /// cut by the repulsion-only limit or by sliding), for the next rate bounds.
+    pub rates: [f64; 2],
 }
 
 /// Force on body i from contact with body j.
 ///
 /// - `delta` > 0: overlap [m]; `n`: unit normal from j towards i;
-/// - `v_rel`: velocity of i's contact point relative to j's at the evaluation
-///   time [m/s], used by the dampers;
-/// - `slip`: relative displacement of the contact points since the previous
-///   evaluation [m] (zero for an evaluation that must not advance the history);
+/// - `vn`: normal velocity of i's contact point relative to j's [m/s] for the
+///   normal damper (the solver predicts it for the end of the step);
+/// - `u`: velocity of i's contact point relative to j's at the half step
+///   [m/s]: its tangential part drives the tangential damper and the history,
+///   which advances by it times `dt_slip` [s] (0: evaluate only);
+/// - `dampers`: compliances and rate bounds of the implicit dampers
+///   ([`DamperContext`]; γ_n, γ_t below are divided by 1 + (dt/2) ρ);
 /// - `xi`: stored tangential displacement of the pair [m], updated in place:
 ///   first projected onto the current tangent plane with its length kept (the
 ///   contact frame rotates with the pair; keeping the length keeps the elastic
-///   energy), then incremented by the tangential part of `slip`, then truncated
-///   so that the stored spring plus the damper give exactly μ F_n when the pair
-///   slides (LIGGGHTS' choice).
+///   energy), then incremented by the tangential slip, then truncated so that
+///   the stored spring plus the damper give exactly μ F_n when the pair slides
+///   (LIGGGHTS' choice).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn hertz_mindlin(
@@ -83,18 +98,25 @@ pub fn hertz_mindlin(
     r_star: f64,
     m_star: f64,
     n: &Vec3,
-    v_rel: &Vec3,
-    slip: &Vec3,
+    vn: f64,
+    u: &Vec3,
+    dt_slip: f64,
+    dampers: &DamperContext,
     xi: &mut Vec3,
 ) -> ContactForce {
-    let vn = v_rel.dot(n);
-    let v_t = v_rel - n * vn;
+    let v_t = u - n * u.dot(n);
 
     let s_n = 2.0 * c.e_star * (r_star * delta).sqrt();
     let sq = (s_n * m_star).sqrt();
-    let gamma_n = c.damp * sq;
+    let (gamma_n, c_n) = dampers.implicit(
+        c.damp * sq,
+        dampers.normal_compliance,
+        dampers.rate_bound[0],
+    );
     // repulsion only: the dashpot may reduce the elastic force to zero, not below
-    let f_n = (2.0 / 3.0 * s_n * delta - gamma_n * vn).max(0.0);
+    let f_el = 2.0 / 3.0 * s_n * delta;
+    let f_n_trial = f_el - gamma_n * vn;
+    let f_n = f_n_trial.max(0.0);
 
     // rotate the stored displacement into the current tangent plane
     let xn = xi.dot(n);
@@ -109,22 +131,37 @@ pub fn hertz_mindlin(
         }
         *xi = t;
     }
-    *xi += slip - n * slip.dot(n);
+    *xi += v_t * dt_slip;
 
     let s_t = c.st_over_sn * s_n;
-    let gamma_t = c.damp * c.sqrt_st_over_sn * sq;
+    let (gamma_t, c_t) = dampers.implicit(
+        c.damp * c.sqrt_st_over_sn * sq,
+        dampers.slip_compliance,
+        dampers.rate_bound[1],
+    );
     let mut f_t = -(*xi * s_t) - v_t * gamma_t;
     let limit = c.friction * f_n;
     let ft2 = f_t.norm_squared();
-    if ft2 > limit * limit {
+    let sliding = ft2 > limit * limit;
+    if sliding {
         f_t *= limit / ft2.sqrt();
         // the spring keeps what, with the damper, reproduces the sliding force
         *xi = -(f_t + v_t * gamma_t) / s_t;
     }
+    let damper_t = if sliding {
+        Vec3::zeros()
+    } else {
+        v_t * -gamma_t
+    };
     ContactForce {
         force: n * f_n + f_t,
         tangential: f_t,
         normal: f_n,
+        damping: n * (f_n - f_el) + damper_t,
+        rates: [
+            if f_n_trial > 0.0 { c_n } else { 0.0 },
+            if sliding { 0.0 } else { c_t },
+        ],
     }
 }
 
@@ -132,6 +169,8 @@ pub fn hertz_mindlin(
 mod tests {
     use super::*;
     use crate::params::Material;
+
+    const EX: DamperContext = DamperContext::EXPLICIT;
 
     fn coeffs(e: f64, mu: f64) -> HmCoeffs {
         let m = Material {
@@ -154,7 +193,7 @@ mod tests {
         let (r, d) = (5e-3, 1e-5);
         let n = Vec3::z();
         let mut xi = Vec3::zeros();
-        let f = hertz_mindlin(&c, d, r, 1e-3, &n, &Vec3::zeros(), &Vec3::zeros(), &mut xi);
+        let f = hertz_mindlin(&c, d, r, 1e-3, &n, 0.0, &Vec3::zeros(), 0.0, &EX, &mut xi);
         let expect = 4.0 / 3.0 * c.e_star * r.sqrt() * d.powf(1.5);
         assert!((f.normal - expect).abs() < 1e-12 * expect);
         assert!((f.force - n * expect).norm() < 1e-12 * expect);
@@ -172,11 +211,11 @@ mod tests {
         // approaching (v_rel·n < 0): more than elastic
         let s_n = 2.0 * c.e_star * (r * d).sqrt();
         let el = 2.0 / 3.0 * s_n * d;
-        let f = hertz_mindlin(&c, d, r, m, &n, &(-n * 0.1), &Vec3::zeros(), &mut xi);
+        let f = hertz_mindlin(&c, d, r, m, &n, -0.1, &Vec3::zeros(), 0.0, &EX, &mut xi);
         let expect = el + c.damp * (s_n * m).sqrt() * 0.1;
         assert!((f.normal - expect).abs() < 1e-12 * expect);
         // separating fast: the dashpot would pull, the force is cut at zero
-        let f = hertz_mindlin(&c, d, r, m, &n, &(n * 1e4), &Vec3::zeros(), &mut xi);
+        let f = hertz_mindlin(&c, d, r, m, &n, 1e4, &Vec3::zeros(), 0.0, &EX, &mut xi);
         assert_eq!(f.normal, 0.0);
     }
 
@@ -187,7 +226,7 @@ mod tests {
         let n = Vec3::z();
         let v = Vec3::new(1e-3, 0.0, 0.0);
         let mut xi = Vec3::zeros();
-        let f = hertz_mindlin(&c, d, r, m, &n, &v, &(v * dt), &mut xi);
+        let f = hertz_mindlin(&c, d, r, m, &n, 0.0, &v, dt, &EX, &mut xi);
         let mat = Material {
             density: 2800.0,
             young: 48e9,
@@ -199,9 +238,9 @@ mod tests {
         assert!((f.tangential + expect).norm() < 1e-12 * expect.norm());
         // a long slide saturates at μ F_n, opposing the motion
         for _ in 0..100_000 {
-            hertz_mindlin(&c, d, r, m, &n, &v, &(v * dt), &mut xi);
+            hertz_mindlin(&c, d, r, m, &n, 0.0, &v, dt, &EX, &mut xi);
         }
-        let f = hertz_mindlin(&c, d, r, m, &n, &v, &(v * dt), &mut xi);
+        let f = hertz_mindlin(&c, d, r, m, &n, 0.0, &v, dt, &EX, &mut xi);
         assert!((f.tangential.norm() - 0.3 * f.normal).abs() < 1e-12 * f.normal);
         assert!(f.tangential.x < 0.0);
         // the stored spring reproduces the limit force on its own (no damping)
@@ -220,8 +259,10 @@ mod tests {
             5e-3,
             1e-3,
             &n,
+            0.0,
             &Vec3::zeros(),
-            &Vec3::zeros(),
+            0.0,
+            &EX,
             &mut xi,
         );
         assert!(xi.dot(&n).abs() < 1e-22);

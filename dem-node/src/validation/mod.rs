@@ -7,4 +7,5 @@ mod fluid;
 mod fluid_fields;
 mod friction;
 mod impact;
+mod quiescence;
 mod settling;
