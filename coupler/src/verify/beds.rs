@@ -64,27 +64,23 @@ pub fn ergun(case: &Case, s: &Series) -> Result<Verdict, String> {
         }
         let t1 = times.get(k + 1).copied().unwrap_or(case.run.end_time);
         let t0 = (t1 - window).max(times[k]);
-        // The whole bed, inlet face to outlet face: reported beside the metric.
-        let dp_all = s.mean_between("gas.dp", t0, t1)?;
+        // The whole bed, inlet face to outlet face (the gas above the bed adds
+        // nothing measurable), against Ergun at the voidage and height of the bed.
+        let dp = s.mean_between("gas.dp", t0, t1)?;
         let h = bed.height(s.mean_between("dem.mean_z", t0, t1)?);
         let eps = bed.voidage(h);
-        let ref_all = ergun_gradient(eps, u, bed.d, bed.mu, bed.rho_f) * h;
+        let reference = ergun_gradient(eps, u, bed.d, bed.mu, bed.rho_f) * h;
+        out.metrics.push((format!("pressure_drop_u{u:.3}"), Metric { value: dp, reference }));
         out.info.push((format!("bed_voidage_u{u:.3}"), eps));
         out.info.push((format!("bed_height_u{u:.3}"), h));
-        out.info.push((format!("whole_bed_pressure_drop_u{u:.3}"), dp_all));
-        out.info.push((format!("whole_bed_ergun_u{u:.3}"), ref_all));
-        match case.monitors.bed_window {
-            // Pressure taps inside the packed bed, as in an experiment: the
-            // metric then excludes the cell that the bed surface cuts, whose
-            // spread-out voidage understates that layer's resistance.
-            Some([lo, hi]) => {
-                let dp = s.mean_between("gas.p_lo", t0, t1)? - s.mean_between("gas.p_hi", t0, t1)?;
-                let eps_w = 1.0 - s.mean_between("dem.window_solid_fraction", t0, t1)?;
-                let reference = ergun_gradient(eps_w, u, bed.d, bed.mu, bed.rho_f) * (hi - lo);
-                out.metrics.push((format!("pressure_drop_u{u:.3}"), Metric { value: dp, reference }));
-                out.info.push((format!("window_voidage_u{u:.3}"), eps_w));
-            }
-            None => out.metrics.push((format!("pressure_drop_u{u:.3}"), Metric { value: dp_all, reference: ref_all })),
+        // Pressure taps inside the bed, as in an experiment, beside Ergun at
+        // the voidage of the particles between them: a second, local check.
+        if let Some([lo, hi]) = case.monitors.bed_window {
+            let dp_taps = s.mean_between("gas.p_lo", t0, t1)? - s.mean_between("gas.p_hi", t0, t1)?;
+            let eps_w = 1.0 - s.mean_between("dem.window_solid_fraction", t0, t1)?;
+            out.info.push((format!("taps_pressure_drop_u{u:.3}"), dp_taps));
+            out.info.push((format!("taps_ergun_u{u:.3}"), ergun_gradient(eps_w, u, bed.d, bed.mu, bed.rho_f) * (hi - lo)));
+            out.info.push((format!("taps_voidage_u{u:.3}"), eps_w));
         }
     }
     if out.metrics.is_empty() {
