@@ -30,6 +30,7 @@ fn kill_mid_run(victim: &str, delay: Duration) {
     let t_kill = Instant::now();
     let r = wait_with_watchdog(child, Duration::from_secs(20));
     let took = t_kill.elapsed();
+    println!("SIGKILL of {victim}: coupler exited with {} after {took:?}; message: {}", r.code(), r.stderr.lines().find(|l| l.contains("died")).unwrap_or(""));
     assert_eq!(r.code(), 4, "exit code for a dead peer; stderr:\n{}", r.stderr);
     assert!(took < Duration::from_secs(2), "coupler took {took:?} to notice");
     assert!(r.stderr.contains(&format!("{victim} died")), "message must name the node:\n{}", r.stderr);
