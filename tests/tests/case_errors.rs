@@ -24,7 +24,7 @@ fn missing_key_is_named() {
 
 #[test]
 fn wrong_type_is_named() {
-    refused(&[("density = 10.0", "density = \"light\"")], &["density", "invalid type", "expected f64"]);
+    refused(&[("density = 10.0", "density = \"light\"")], &["key `gas.density`", "invalid type", "expected f64"]);
 }
 
 #[test]

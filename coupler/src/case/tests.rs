@@ -67,9 +67,17 @@ fn missing_key_is_named() {
 }
 
 #[test]
-fn wrong_type_is_named() {
+fn wrong_type_is_named_with_its_table() {
     let m = message(&GOOD.replace("viscosity = 1.5e-3", "viscosity = \"thin\""));
-    assert!(m.contains("viscosity") && m.contains("invalid type"), "{m}");
+    assert!(m.contains("key `gas.viscosity`: invalid type: string \"thin\", expected f64"), "{m}");
+    let m = message(&GOOD.replace("count = 100", "count = 1.5"));
+    assert!(m.contains("key `dem.insert[].count`"), "{m}");
+}
+
+#[test]
+fn a_dividing_step_is_suggested() {
+    let m = message(&GOOD.replace("dt = 1e-5", "dt = 3e-5"));
+    assert!(m.contains("e.g. 2.5e-5"), "{m}");
 }
 
 #[test]

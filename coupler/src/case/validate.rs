@@ -214,7 +214,7 @@ fn dem(d: RawDem, run: &Run, e: &mut Errors) -> Dem {
             &format!(
                 "a step that divides run.coupling_interval = {} s a whole number of times ({ratio:.6} is not); e.g. {:e}",
                 run.coupling_interval,
-                run.coupling_interval / ratio.ceil().max(1.0)
+                dividing_step(run.coupling_interval, dt)
             ),
         );
     }
@@ -335,4 +335,23 @@ fn check_grid_inside(g: &Grid, d: &Dem, e: &mut Errors) {
 
 fn finite(v: Option<f64>, key: &str, default: Option<f64>, e: &mut Errors) -> f64 {
     e.finite3(v.map(|x| [x, 0.0, 0.0]), key, default.map(|d| [d, 0.0, 0.0]))[0]
+}
+
+/// The largest step ≤ `dt` of the form {1, 2, 2.5, 5} × 10^k that divides
+/// `interval` a whole number of times (else interval / ceil(interval / dt)):
+/// a suggestion a person would write into the case.
+fn dividing_step(interval: f64, dt: f64) -> f64 {
+    let fallback = interval / (interval / dt).ceil().max(1.0);
+    let mut k = dt.log10().floor() as i32 + 1;
+    while k > -15 {
+        for m in [5.0, 2.5, 2.0, 1.0] {
+            let c = m * 10f64.powi(k);
+            let r = interval / c;
+            if c <= dt * (1.0 + 1e-12) && (r - r.round()).abs() <= DIVIDES_TOL * r {
+                return c;
+            }
+        }
+        k -= 1;
+    }
+    fallback
 }
