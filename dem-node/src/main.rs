@@ -5,7 +5,7 @@ use anyhow::{Context, Result};
 use coupler::case::{self, Case, DragLaw as CaseDrag, Insert};
 use coupler::node::{self, NodeBehaviour};
 use coupler::output::{write_particles_vtu, FieldData, PvdCollection};
-use coupler::protocol::fields::{GasFields, DEM_TO_GAS_PER_CELL};
+use coupler::protocol::fields::{pack_dem, GasFields, DEM_TO_GAS_PER_CELL};
 use coupler::protocol::{Handshake, Role, PROTOCOL_VERSION};
 use coupler::transport::RunConfig;
 use dem_node::{fill_box_lattice, ContactPair, CouplingGrid, Dem, DemParams, DragLaw, FluidProps, GasFrozen, Material, ParticleFields, Particles, PlaneWall, Vec3};
@@ -190,14 +190,6 @@ fn window_solid_fraction(p: &Particles, case: &Case, lo: f64, hi: f64) -> f64 {
 
 /// Lay out the particle fields as the protocol's DEM → gas message.
 fn pack(f: &ParticleFields, out: &mut Vec<f64>) {
-    let n = f.voidage.len();
-    out.resize(DEM_TO_GAS_PER_CELL * n, 0.0);
-    out[..n].copy_from_slice(&f.voidage);
-    for i in 0..n {
-        for a in 0..3 {
-            out[n + 3 * i + a] = f.particle_velocity[i][a];
-            out[5 * n + 3 * i + a] = f.explicit_source[i][a];
-        }
-    }
-    out[4 * n..5 * n].copy_from_slice(&f.k_sl);
+    out.resize(DEM_TO_GAS_PER_CELL * f.voidage.len(), 0.0);
+    pack_dem(out, &f.voidage, |i| f.particle_velocity[i].into(), &f.k_sl, |i| f.explicit_source[i].into());
 }

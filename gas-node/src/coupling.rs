@@ -26,7 +26,6 @@
 //! interest (the drag relaxation time ρε/K_sl is resolved implicitly and needs
 //! no small dt for stability).
 
-use crate::cg;
 use crate::error::GasError;
 use crate::pressure::Consistency;
 use crate::solver::{GasSolver, StepReport, MOMENTUM_MAX_SWEEPS};
@@ -96,20 +95,14 @@ impl GasSolver {
                 self.params.dt,
                 &self.p_out_rel,
             );
-            let out = cg::solve(
-                &self.pres.mat,
-                &mut self.pres.rhs,
+            self.pres.solve_into(
                 &mut self.p,
-                self.pres.gross,
-                self.params.pressure_tolerance,
-                self.params.pressure_max_iter,
+                &self.params,
                 singular,
                 self.precond,
-                &mut self.pres.ws,
+                report,
                 "pressure",
             )?;
-            report.pressure_iterations += out.iterations;
-            report.pressure_residual = out.residual;
             self.pres
                 .correct(&self.topo, &mut self.flow, uhat, &self.p, &self.p_out_rel);
         }
@@ -173,20 +166,14 @@ impl GasSolver {
                 &zero,
             );
             self.p_corr.fill(0.0);
-            let out = cg::solve(
-                &self.pres.mat,
-                &mut self.pres.rhs,
+            self.pres.solve_into(
                 &mut self.p_corr,
-                self.pres.gross,
-                self.params.pressure_tolerance,
-                self.params.pressure_max_iter,
+                &self.params,
                 singular,
                 self.precond,
-                &mut self.pres.ws,
+                &mut report,
                 "pressure correction",
             )?;
-            report.pressure_iterations += out.iterations;
-            report.pressure_residual = out.residual;
             self.pres
                 .correct(&self.topo, &mut self.flow, ustar, &self.p_corr, &zero);
             for (p, dp) in self.p.iter_mut().zip(&self.p_corr) {

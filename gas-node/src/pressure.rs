@@ -17,6 +17,7 @@
 //! the factor 2 through g_f).
 
 use crate::cg::CgWorkspace;
+use crate::error::GasError;
 use crate::fields::ParticleFields;
 use crate::flow::Flow;
 use crate::momentum::MomentumSystem;
@@ -47,6 +48,35 @@ pub(crate) struct PressureSystem {
 }
 
 impl PressureSystem {
+    /// Solve the assembled system for `x` (warm-started from its content) to
+    /// the case's tolerance, and add the effort to `report`. One place for the
+    /// PISO correctors and the SIMPLEC correction.
+    pub(crate) fn solve_into(
+        &mut self,
+        x: &mut [f64],
+        params: &crate::solver::GasParams,
+        singular: bool,
+        precond: crate::cg::Preconditioner,
+        report: &mut crate::solver::StepReport,
+        what: &'static str,
+    ) -> Result<(), GasError> {
+        let out = crate::cg::solve(
+            &self.mat,
+            &mut self.rhs,
+            x,
+            self.gross,
+            params.pressure_tolerance,
+            params.pressure_max_iter,
+            singular,
+            precond,
+            &mut self.ws,
+            what,
+        )?;
+        report.pressure_iterations += out.iterations;
+        report.pressure_residual = out.residual;
+        Ok(())
+    }
+
     pub fn new(topo: &Topology) -> Self {
         let n = topo.grid.n_cells();
         PressureSystem {

@@ -44,12 +44,7 @@ impl DemFields {
     }
     /// Write into `out`, which must hold `DEM_TO_GAS_PER_CELL * n` values.
     pub fn pack(&self, out: &mut [f64]) {
-        let n = self.n_cells();
-        assert_eq!(out.len(), DEM_TO_GAS_PER_CELL * n, "DEM field buffer size");
-        out[..n].copy_from_slice(&self.voidage);
-        put_vec3(&mut out[n..4 * n], &self.particle_velocity);
-        out[4 * n..5 * n].copy_from_slice(&self.k_sl);
-        put_vec3(&mut out[5 * n..8 * n], &self.explicit_source);
+        pack_dem(out, &self.voidage, |i| self.particle_velocity[i], &self.k_sl, |i| self.explicit_source[i]);
     }
     /// Read from a packed slice; `Err` names the expected and received length.
     pub fn unpack_into(&mut self, data: &[f64], n: usize) -> Result<(), String> {
@@ -62,6 +57,20 @@ impl DemFields {
         get_vec3(&data[5 * n..8 * n], &mut self.explicit_source);
         Ok(())
     }
+}
+
+/// The DEM → gas layout, for senders that hold the vectors in their own
+/// type: the one place that knows the block order.
+pub fn pack_dem(out: &mut [f64], voidage: &[f64], velocity: impl Fn(usize) -> [f64; 3], k_sl: &[f64], source: impl Fn(usize) -> [f64; 3]) {
+    let n = voidage.len();
+    assert_eq!(out.len(), DEM_TO_GAS_PER_CELL * n, "DEM field buffer size");
+    assert_eq!(k_sl.len(), n, "K_sl length");
+    out[..n].copy_from_slice(voidage);
+    for i in 0..n {
+        out[n + 3 * i..n + 3 * i + 3].copy_from_slice(&velocity(i));
+        out[5 * n + 3 * i..5 * n + 3 * i + 3].copy_from_slice(&source(i));
+    }
+    out[4 * n..5 * n].copy_from_slice(k_sl);
 }
 
 impl GasFields {
