@@ -3,11 +3,14 @@
 //! Every process links it; physics lives in the `dem-node` and `gas-node` libraries.
 
 pub mod case;
+pub mod checkpoint;
 pub mod exit;
 pub mod node;
+pub mod openfoam;
 pub mod output;
 pub mod protocol;
 pub mod signals;
 pub mod supervisor;
+pub mod trace;
 pub mod transport;
 pub mod verify;

@@ -2,6 +2,7 @@
 //! logging, and hands over to `coupler::supervisor`.
 
 use clap::{Parser, Subcommand};
+use coupler::protocol::Role;
 use coupler::{case, exit, supervisor};
 use std::path::PathBuf;
 
@@ -24,6 +25,25 @@ enum Cmd {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Write every exchanged message to trace.bin (and each node's fields
+        /// to trace.<node>.bin) in the output folder, for `dem-node replay` / `gas-node replay`.
+        #[arg(long)]
+        record: bool,
+        /// Stop before each coupling step and read commands from stdin:
+        /// step [n], continue, until t=<time> | until <step>, status, snapshot, quit.
+        #[arg(long)]
+        pause: bool,
+        /// Do not start this node; print its command line and wait for it
+        /// (e.g. started under a debugger).
+        #[arg(long, value_parser = ["dem", "gas"])]
+        external: Option<String>,
+        /// Checkpoint every N coupling steps into <out>/checkpoints/step_NNNNNN
+        /// (overrides [run] checkpoint_every).
+        #[arg(long, value_name = "N")]
+        checkpoint_every: Option<u64>,
+        /// Continue from a checkpoint folder (<out>/checkpoints/step_NNNNNN) of this case.
+        #[arg(long, value_name = "DIR")]
+        restart: Option<PathBuf>,
     },
     /// Check a case file and print what it would run, without starting anything.
     Check { case: PathBuf },
@@ -33,15 +53,32 @@ fn main() {
     let code = match Cli::try_parse() {
         Err(e) => {
             let _ = e.print();
-            if e.use_stderr() { exit::USAGE } else { exit::OK }
+            if e.use_stderr() {
+                exit::USAGE
+            } else {
+                exit::OK
+            }
         }
         Ok(cli) => {
             init_logging();
             match cli.cmd {
-                Cmd::Run { case, out, quiet } => match supervisor::run(&supervisor::RunOptions { case_path: case, out_dir: out, progress: !quiet }) {
+                Cmd::Run { case, out, quiet, record, pause, external, checkpoint_every, restart } => match supervisor::run(&supervisor::RunOptions {
+                    case_path: case,
+                    out_dir: out,
+                    progress: !quiet,
+                    record,
+                    pause,
+                    external: external.map(|x| if x == "dem" { Role::Dem } else { Role::Gas }),
+                    checkpoint_every,
+                    restart,
+                }) {
                     Ok(o) => {
                         println!("output in {}", o.out_dir.display());
                         exit::OK
+                    }
+                    Err(e @ supervisor::RunError::Stopped(_)) => {
+                        eprintln!("{e}");
+                        e.exit_code()
                     }
                     Err(e) => {
                         eprintln!("error: {e}");

@@ -1,7 +1,10 @@
-//! Augur DEM physics library: soft-sphere discrete element method with a
-//! Hertz–Mindlin (no-slip) contact law, plane walls, Verlet neighbour lists built by
-//! linked cells, velocity-Verlet integration and unresolved CFD-DEM fluid–particle
-//! coupling on a structured Cartesian grid.
+//! Augur DEM physics library: soft-sphere discrete element method with
+//! per-pair contact laws (Hertz–Mindlin no-slip, linear spring–dashpot,
+//! Hertz–Mindlin with JKR cohesion; rolling resistance), plane and STL
+//! triangle-mesh walls with rigid motion, insertion (lattice, random fill, size
+//! distributions, CSV states), Verlet neighbour lists built by linked cells,
+//! velocity-Verlet integration and unresolved CFD-DEM fluid–particle coupling
+//! on a structured Cartesian grid.
 //!
 //! Physics kernels only: no transport, no file I/O, no serialisation. The node
 //! binary (`src/main.rs`) adapts this library to the exchange protocol.
@@ -18,16 +21,22 @@
 // Units are written in square brackets ([N], [kg/s]), which rustdoc takes for links.
 #![allow(rustdoc::broken_intra_doc_links)]
 
+pub mod checkpoint;
 pub mod contact;
 pub mod coupling;
 pub mod drag;
 pub mod error;
+pub mod fill;
+pub mod geometry;
 pub mod insertion;
 pub mod neighbour_list;
 pub mod neighbours;
+pub mod pair_forces;
 pub mod params;
 pub mod particles;
+pub mod sizes;
 pub mod solver;
+pub mod state_csv;
 pub mod stats;
 pub mod walls;
 
@@ -37,7 +46,9 @@ mod validation;
 pub use coupling::{CouplingGrid, GasFrozen, ParticleFields};
 pub use error::DemError;
 pub use insertion::fill_box_lattice;
-pub use params::{ContactPair, DemParams, DragLaw, FluidProps, Material, PlaneWall, Vec3};
+pub use params::{
+    ContactPair, DemParams, DragLaw, FluidProps, Material, NormalModel, PlaneWall, RollingModel, Vec3,
+};
 pub use particles::Particles;
 pub use solver::Dem;
 pub use stats::Stats;

@@ -7,15 +7,14 @@ use coupler::node::{self, NodeBehaviour};
 use coupler::output::{write_particles_vtu, FieldData, PvdCollection};
 use coupler::protocol::fields::{pack_dem, GasFields, DEM_TO_GAS_PER_CELL};
 use coupler::protocol::{Handshake, Role, PROTOCOL_VERSION};
-use coupler::transport::RunConfig;
-use dem_node::{fill_box_lattice, ContactPair, CouplingGrid, Dem, DemParams, DragLaw, FluidProps, GasFrozen, Material, ParticleFields, Particles, PlaneWall, Vec3};
+use dem_node::{fill_box_lattice, ContactPair, CouplingGrid, Dem, DemParams, DragLaw, FluidProps, GasFrozen, Material, NormalModel, ParticleFields, Particles, PlaneWall, RollingModel, Vec3};
 use std::path::PathBuf;
 
 fn main() {
-    node::node_main("dem-node", serve);
+    node::node_main("dem-node", Role::Dem, build);
 }
 
-fn serve(case_path: &std::path::Path, run_id: &str, out: PathBuf) -> Result<()> {
+fn build(case_path: &std::path::Path, out: PathBuf) -> Result<Box<dyn NodeBehaviour>> {
     let case = case::load(case_path)?;
     let grid = case.coupling.as_ref().map(|c| CouplingGrid {
         origin: Vec3::from(c.grid.origin),
@@ -23,10 +22,13 @@ fn serve(case_path: &std::path::Path, run_id: &str, out: PathBuf) -> Result<()> 
         cells: c.grid.cells,
     });
     let n_cells = case.coupling.as_ref().map(|c| c.grid.n_cells());
-    let dem = Dem::new(params(&case), particles(&case)?, grid).context("setting up the DEM")?;
+    let mut prm = params(&case);
+    prm.meshes = meshes(&case)?;
+    let dem = Dem::new(prm, particles(&case)?, grid).context("setting up the DEM")?;
     eprintln!("dem-node: {} particles, dt = {} s, {} sub-steps per coupling step", dem.particles().len(), case.dem.dt, case.dem.substeps);
+    eprintln!("dem-node: {}", case::dem_step::summary(&case.dem));
     let n = n_cells.unwrap_or(0);
-    let mut node = DemNode {
+    let node = DemNode {
         packed: Vec::new(),
         gas: GasFrozen { velocity: vec![Vec3::zeros(); n], pressure_gradient: vec![Vec3::zeros(); n] },
         unpack: GasFields::default(),
@@ -35,9 +37,7 @@ fn serve(case_path: &std::path::Path, run_id: &str, out: PathBuf) -> Result<()> 
         case,
         dem,
     };
-    let coupled = node.case.gas.is_some();
-    node::serve(Role::Dem, &RunConfig { run_id: run_id.into() }, n_cells, coupled, &mut node)?;
-    Ok(())
+    Ok(Box::new(node))
 }
 
 fn params(c: &Case) -> DemParams {
@@ -56,13 +56,42 @@ fn params(c: &Case) -> DemParams {
         gravity: Vec3::from(c.run.gravity),
         particle: Material { density: d.particle.density, young: d.particle.young, poisson: d.particle.poisson },
         wall: Material { density: d.particle.density, young: d.wall.young, poisson: d.wall.poisson },
-        particle_particle: ContactPair { restitution: d.particle_particle.restitution, friction: d.particle_particle.friction },
-        particle_wall: ContactPair { restitution: d.particle_wall.restitution, friction: d.particle_wall.friction },
+        particle_particle: pair(&d.particle_particle),
+        particle_wall: pair(&d.particle_wall),
         walls: d.walls.iter().map(|w| PlaneWall::new(Vec3::from(w.point), Vec3::from(w.normal))).collect(),
+        meshes: Vec::new(),
         domain_min: Vec3::from(d.domain_min),
         domain_max: Vec3::from(d.domain_max),
         fluid,
     }
+}
+
+/// The case's STL walls, read and parsed, with their motion.
+fn meshes(c: &Case) -> Result<Vec<dem_node::geometry::TriangleMesh>> {
+    let mut out = Vec::new();
+    for (k, m) in c.dem.meshes.iter().enumerate() {
+        let bytes = std::fs::read(&m.path).with_context(|| format!("dem.meshes[{k}]: reading {}", m.path.display()))?;
+        let triangles = dem_node::geometry::stl::parse_stl(&bytes, m.scale).with_context(|| format!("dem.meshes[{k}]: {}", m.path.display()))?;
+        let mut motion = dem_node::geometry::MeshMotion::rotation_rpm(Vec3::from(m.axis_point), Vec3::from(m.axis), m.rpm);
+        motion.velocity = Vec3::from(m.velocity);
+        out.push(dem_node::geometry::TriangleMesh { triangles, motion });
+    }
+    Ok(out)
+}
+
+/// The case's contact pair as the library's.
+fn pair(p: &case::Pair) -> ContactPair {
+    let model = match p.model {
+        case::ContactModel::HertzMindlin => NormalModel::HertzMindlin,
+        case::ContactModel::LinearSpringDashpot { stiffness, tangential_stiffness_ratio } => NormalModel::LinearSpringDashpot { k_n: stiffness, kt_over_kn: tangential_stiffness_ratio },
+        case::ContactModel::HertzMindlinJkr { surface_energy } => NormalModel::HertzJkr { surface_energy },
+    };
+    let rolling = match p.rolling {
+        case::Rolling::None => RollingModel::None,
+        case::Rolling::ConstantTorque => RollingModel::ConstantTorque,
+        case::Rolling::ElasticPlastic { damping } => RollingModel::ElasticPlastic { damping_ratio: damping },
+    };
+    ContactPair::hertz(p.restitution, p.friction).with_model(model).with_rolling(rolling, p.rolling_friction)
 }
 
 fn particles(c: &Case) -> Result<Particles> {
@@ -76,6 +105,35 @@ fn particles(c: &Case) -> Result<Particles> {
                     .with_context(|| format!("dem.insert[{k}]"))?;
                 for i in 0..b.len() {
                     all.push(b.pos[i], b.vel[i], b.radius[i], p.density);
+                }
+            }
+            Insert::RandomFill { region, target, sizes, seed } => {
+                use dem_node::fill::{fill_random, FillTarget, Region};
+                use dem_node::sizes::SizeDistribution as S;
+                let region = match *region {
+                    case::FillRegion::Box { min, max } => Region::Box { min: Vec3::from(min), max: Vec3::from(max) },
+                    case::FillRegion::Cylinder { centre, radius, z_range } => Region::Cylinder { centre: Vec3::from(centre), radius, z_min: z_range[0], z_max: z_range[1] },
+                };
+                let target = match *target {
+                    case::FillCount::Count(n) => FillTarget::Count(n),
+                    case::FillCount::Fraction(f) => FillTarget::Fraction(f),
+                };
+                let sizes = match *sizes {
+                    case::Sizes::Fixed => S::Fixed { radius: p.radius },
+                    case::Sizes::UniformByNumber { r_min, r_max } => S::UniformByNumber { r_min, r_max },
+                    case::Sizes::UniformByMass { r_min, r_max } => S::UniformByMass { r_min, r_max },
+                };
+                let b = fill_random(region, target, sizes, p.density, &all, *seed).with_context(|| format!("dem.insert[{k}]"))?;
+                for i in 0..b.len() {
+                    all.push(b.pos[i], b.vel[i], b.radius[i], p.density);
+                }
+            }
+            Insert::Csv { path, .. } => {
+                let text = std::fs::read_to_string(path).with_context(|| format!("dem.insert[{k}]: reading {}", path.display()))?;
+                let b = dem_node::state_csv::parse_state_csv(&text).with_context(|| format!("dem.insert[{k}]: {}", path.display()))?;
+                for i in 0..b.len() {
+                    all.push(b.pos[i], b.vel[i], b.radius[i], b.density[i]);
+                    *all.omega.last_mut().unwrap() = b.omega[i];
                 }
             }
         }
@@ -111,6 +169,9 @@ impl NodeBehaviour for DemNode {
         if self.case.monitors.bed_window.is_some() {
             names.push("window_solid_fraction".into());
         }
+        for k in 0..self.case.dem.meshes.len() {
+            names.extend(["fx", "fy", "fz", "tx", "ty", "tz", "power"].map(|q| format!("mesh{k}_{q}")));
+        }
         names
     }
 
@@ -143,6 +204,9 @@ impl NodeBehaviour for DemNode {
         if let Some([lo, hi]) = self.case.monitors.bed_window {
             m.push(window_solid_fraction(p, &self.case, lo, hi));
         }
+        for l in self.dem.mesh_loads() {
+            m.extend([l.force.x, l.force.y, l.force.z, l.torque.x, l.torque.y, l.torque.z, l.power]);
+        }
         Ok(m)
     }
 
@@ -173,7 +237,25 @@ impl NodeBehaviour for DemNode {
         self.pvd.add(time, name).map_err(|e| e.to_string())
     }
 
+    /// The final particle state as CSV (`dem-final.csv`, the format of
+    /// `dem.insert` kind "csv": a run can start where another ended).
     fn finish(&mut self) -> Result<(), String> {
+        let path = self.out.join("dem-final.csv");
+        std::fs::write(&path, dem_node::state_csv::write_state_csv(self.dem.particles())).map_err(|e| format!("writing {}: {e}", path.display()))
+    }
+
+    /// The solver's state (`dem_node::checkpoint`) and the last packed fields
+    /// (sent again as the initial fields of a restart).
+    fn save_checkpoint(&mut self) -> Result<Vec<u8>, String> {
+        let state = dem_node::checkpoint::capture(&self.dem).to_bytes();
+        Ok(coupler::checkpoint::join(&[&state, &coupler::checkpoint::f64_bytes(&self.packed)]))
+    }
+
+    fn load_checkpoint(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let [state, packed] = coupler::checkpoint::split::<2>(bytes)?;
+        let state = dem_node::checkpoint::DemState::from_bytes(&state).map_err(|e| e.to_string())?;
+        dem_node::checkpoint::restore(&mut self.dem, state).map_err(|e| e.to_string())?;
+        self.packed = coupler::checkpoint::bytes_f64(&packed)?;
         Ok(())
     }
 }

@@ -39,16 +39,31 @@ pub struct ListedPair {
 pub struct NeighbourList {
     skin: f64,
     cells: CellGrid,
-    pairs: Vec<ListedPair>,
-    x_ref: Vec<Vec3>,
-    built: bool,
-    builds: u64,
+    pub(crate) pairs: Vec<ListedPair>,
+    pub(crate) x_ref: Vec<Vec3>,
+    pub(crate) built: bool,
+    pub(crate) builds: u64,
     carry: PairHistory,
+    /// rolling-spring torque per listed pair (empty unless enabled)
+    pub(crate) roll: Vec<Vec3>,
+    rolling_history: bool,
 }
 
 impl NeighbourList {
     /// List for `n` spheres of largest radius `r_max` in the box `min..max`.
     pub fn new(min: Vec3, max: Vec3, r_max: f64, n: usize) -> Result<Self, DemError> {
+        Self::with_rolling_history(min, max, r_max, n, false)
+    }
+
+    /// [`NeighbourList::new`], keeping a rolling-spring torque per pair when
+    /// `rolling_history` (the elastic–plastic rolling model).
+    pub fn with_rolling_history(
+        min: Vec3,
+        max: Vec3,
+        r_max: f64,
+        n: usize,
+        rolling_history: bool,
+    ) -> Result<Self, DemError> {
         let (skin, cell) = if r_max > 0.0 {
             let s = SKIN_FRACTION * r_max;
             (s, 2.0 * r_max + s)
@@ -63,6 +78,8 @@ impl NeighbourList {
             built: false,
             builds: 0,
             carry: PairHistory::new(n),
+            roll: Vec::new(),
+            rolling_history,
         })
     }
 
@@ -93,21 +110,29 @@ impl NeighbourList {
     }
 
     fn rebuild(&mut self, pos: &[Vec3], radius: &[f64]) {
-        for p in self.pairs.iter().filter(|p| p.touching) {
-            self.carry.store(p.a as usize, p.b as usize, p.xi);
+        for (k, p) in self.pairs.iter().enumerate().filter(|(_, p)| p.touching) {
+            let roll = self.roll.get(k).copied().unwrap_or_else(Vec3::zeros);
+            self.carry
+                .store_with_roll(p.a as usize, p.b as usize, p.xi, roll);
         }
         self.carry.begin();
         self.cells.bin(pos, radius);
         self.pairs.clear();
-        let (pairs, carry) = (&mut self.pairs, &self.carry);
+        self.roll.clear();
+        let (pairs, roll, carry) = (&mut self.pairs, &mut self.roll, &self.carry);
+        let keep_roll = self.rolling_history;
         self.cells.for_each_near(self.skin, |a, b| {
-            let xi = carry.previous(a, b);
+            let old = carry.lookup(a, b);
+            let (xi, r) = old.unwrap_or((Vec3::zeros(), Vec3::zeros()));
             pairs.push(ListedPair {
                 a: a as u32,
                 b: b as u32,
                 xi,
-                touching: xi != Vec3::zeros(),
+                touching: old.is_some(),
             });
+            if keep_roll {
+                roll.push(r);
+            }
         });
         self.x_ref.copy_from_slice(pos);
         self.built = true;
@@ -117,6 +142,17 @@ impl NeighbourList {
     /// The listed pairs, for the force loop to update ξ and `touching`.
     pub fn pairs_mut(&mut self) -> &mut [ListedPair] {
         &mut self.pairs
+    }
+
+    /// The listed pairs and their rolling-spring torques (empty slice unless
+    /// the list keeps rolling history).
+    pub fn pairs_and_roll_mut(&mut self) -> (&mut [ListedPair], &mut [Vec3]) {
+        (&mut self.pairs, &mut self.roll)
+    }
+
+    /// Rolling-spring torque of each listed pair (empty unless kept).
+    pub fn rolling_torques(&self) -> &[Vec3] {
+        &self.roll
     }
 
     /// Touching pairs of the last force evaluation: (a, b, ξ), a < b.

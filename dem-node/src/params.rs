@@ -84,32 +84,7 @@ impl EffectiveModuli {
     }
 }
 
-/// Collision parameters of one kind of contact (particle–particle or particle–wall).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContactPair {
-    /// Coefficient of restitution e, 0 < e ≤ 1 (sets the normal and tangential damping).
-    pub restitution: f64,
-    /// Coulomb sliding friction coefficient μ ≥ 0 (|F_t| ≤ μ F_n).
-    pub friction: f64,
-}
-
-impl ContactPair {
-    fn validate(&self, name: &str) -> Result<(), DemError> {
-        if !(self.restitution > 0.0 && self.restitution <= 1.0) {
-            return Err(DemError::invalid(
-                format!("{name}.restitution"),
-                format!("restitution must lie in (0, 1], got {}", self.restitution),
-            ));
-        }
-        if !(self.friction >= 0.0 && self.friction.is_finite()) {
-            return Err(DemError::invalid(
-                format!("{name}.friction"),
-                format!("friction must be finite and >= 0, got {}", self.friction),
-            ));
-        }
-        Ok(())
-    }
-}
+pub use crate::contact::pair::{ContactPair, NormalModel, RollingModel};
 
 /// Infinite plane wall. The particle region is the half-space
 /// (x − point)·normal > 0; a sphere touches the wall when its centre is closer
@@ -189,6 +164,8 @@ pub struct DemParams {
     pub particle_particle: ContactPair,
     pub particle_wall: ContactPair,
     pub walls: Vec<PlaneWall>,
+    /// Triangle-mesh walls (STL) with their rigid motion; the particle–wall pair applies.
+    pub meshes: Vec<crate::geometry::TriangleMesh>,
     /// Bounding box of the neighbour grid; a particle centre leaving it is an error.
     pub domain_min: Vec3,
     pub domain_max: Vec3,
@@ -219,6 +196,25 @@ impl DemParams {
                 return Err(DemError::invalid(
                     format!("walls[{w}]"),
                     format!("point must be finite and normal of unit length, |n| = {len}"),
+                ));
+            }
+        }
+        for (m, mesh) in self.meshes.iter().enumerate() {
+            let mo = &mesh.motion;
+            let finite = mesh
+                .triangles
+                .iter()
+                .flatten()
+                .chain([&mo.velocity, &mo.axis_point, &mo.axis])
+                .all(|v| v.iter().all(|c| c.is_finite()));
+            if mesh.triangles.is_empty()
+                || !finite
+                || !mo.omega.is_finite()
+                || (mo.axis.norm() - 1.0).abs() > 1e-9
+            {
+                return Err(DemError::invalid(
+                    format!("meshes[{m}]"),
+                    "needs triangles, finite vertices and motion, and a unit rotation axis",
                 ));
             }
         }

@@ -30,13 +30,16 @@
 //! Everything runs in fixed sequential order, so runs are bit-reproducible.
 
 use crate::contact::damping::Dampers;
-use crate::contact::hertz_mindlin::{hertz_mindlin, HmCoeffs};
+use crate::contact::dispatch::PairModel;
 use crate::coupling::{
     self, CouplingGrid, FieldScratch, GasFrozen, ParticleFields, StepVoidage, OUTSIDE,
 };
 use crate::drag;
 use crate::error::DemError;
+use crate::geometry::mesh::{Candidate, MeshLoad, MeshState};
+use crate::geometry::mesh_forces::mesh_forces;
 use crate::neighbour_list::NeighbourList;
+use crate::pair_forces::pair_forces;
 use crate::params::{DemParams, EffectiveModuli, FluidProps, Vec3};
 use crate::particles::{sphere_volume, Particles};
 use crate::stats::{ContactTally, Stats};
@@ -47,23 +50,26 @@ use crate::walls::{add_wall_forces, WallHistory};
 #[derive(Debug, Clone)]
 pub struct Dem {
     params: DemParams,
-    p: Particles,
+    pub(crate) p: Particles,
     grid: Option<CouplingGrid>,
-    pp: HmCoeffs,
-    pw: HmCoeffs,
-    list: NeighbourList,
-    wall_history: WallHistory,
+    pp: PairModel,
+    pw: PairModel,
+    pub(crate) list: NeighbourList,
+    pub(crate) wall_history: WallHistory,
+    /// triangle-mesh walls: pose, near list with histories, loads
+    pub(crate) meshes: Vec<MeshState>,
+    mesh_scratch: Vec<Candidate>,
     inv_mass: Vec<f64>,
     inv_inertia: Vec<f64>,
     volume: Vec<f64>,
     /// predicted velocities, forces and rates of the implicit dampers
-    dampers: Dampers,
-    time: f64,
-    steps: u64,
-    forces_ready: bool,
-    tally: ContactTally,
+    pub(crate) dampers: Dampers,
+    pub(crate) time: f64,
+    pub(crate) steps: u64,
+    pub(crate) forces_ready: bool,
+    pub(crate) tally: ContactTally,
     /// coupling cell of each particle centre (OUTSIDE if none)
-    pcell: Vec<u32>,
+    pub(crate) pcell: Vec<u32>,
     /// voidage seen by the drag during the current step
     step_voidage: StepVoidage,
     fields: ParticleFields,
@@ -91,26 +97,35 @@ impl Dem {
         }
         let n = particles.len();
         check_domain(&params, &particles.pos)?;
-        let list = NeighbourList::new(
+        let pp = PairModel::new(
+            EffectiveModuli::of(&params.particle, &params.particle),
+            &params.particle_particle,
+            params.dt,
+        );
+        let pw = PairModel::new(
+            EffectiveModuli::of(&params.particle, &params.wall),
+            &params.particle_wall,
+            params.dt,
+        );
+        let list = NeighbourList::with_rolling_history(
             params.domain_min,
             params.domain_max,
             particles.max_radius(),
             n,
+            pp.rolling.has_history(),
         )?;
-        let pp = HmCoeffs::new(
-            EffectiveModuli::of(&params.particle, &params.particle),
-            &params.particle_particle,
-        );
-        let pw = HmCoeffs::new(
-            EffectiveModuli::of(&params.particle, &params.wall),
-            &params.particle_wall,
-        );
         let n_cells = grid.as_ref().map_or(0, |g| g.n_cells());
         Ok(Dem {
             pp,
             pw,
             list,
-            wall_history: WallHistory::new(n, params.walls.len()),
+            meshes: params.meshes.iter().cloned().map(MeshState::new).collect(),
+            mesh_scratch: Vec::new(),
+            wall_history: WallHistory::with_rolling_history(
+                n,
+                params.walls.len(),
+                pw.rolling.has_history(),
+            ),
             inv_mass: particles.mass.iter().map(|m| 1.0 / m).collect(),
             inv_inertia: particles.inertia.iter().map(|i| 1.0 / i).collect(),
             volume: particles.radius.iter().map(|&r| sphere_volume(r)).collect(),
@@ -163,6 +178,12 @@ impl Dem {
         self.time += dt;
         self.steps += 1;
         Ok(())
+    }
+
+    /// Force, torque and power of each triangle-mesh wall at the last force
+    /// evaluation (in the order of `params.meshes`).
+    pub fn mesh_loads(&self) -> Vec<MeshLoad> {
+        self.meshes.iter().map(|m| m.load).collect()
     }
 
     /// Simulated time [s].
@@ -299,63 +320,36 @@ impl Dem {
             p.force[i] = g * p.mass[i];
             p.torque[i] = Vec3::zeros();
         }
-        if self.list.update(&p.pos, &p.radius) {
+        let rebuilt = self.list.update(&p.pos, &p.radius);
+        if rebuilt {
             self.wall_history
                 .rebuild(&self.params.walls, &p.pos, &p.radius, self.list.skin());
         }
+        // meshes move to the time of this evaluation (the end of the drift)
+        let (t, skin) = (self.time + dt_hist, self.list.skin());
+        for m in &mut self.meshes {
+            if m.move_to(t, 0.5 * skin) || rebuilt {
+                m.rebuild(&p.pos, &p.radius, skin);
+            }
+        }
         let mut tally = ContactTally::default();
-        let (pos, vel, omega, radius, mass) = (&p.pos, &p.vel, &p.omega, &p.radius, &p.mass);
-        let (force, torque) = (&mut p.force, &mut p.torque);
         let (inv_m, inv_i, dmp) = (&self.inv_mass, &self.inv_inertia, &mut self.dampers);
         dmp.begin();
-        let c = &self.pp;
-        for pair in self.list.pairs_mut() {
-            let (a, b) = (pair.a as usize, pair.b as usize);
-            let (ra, rb) = (radius[a], radius[b]);
-            let d = pos[a] - pos[b];
-            let d2 = d.norm_squared();
-            if d2 >= (ra + rb) * (ra + rb) {
-                pair.touching = false;
-                pair.xi = Vec3::zeros();
-                continue;
-            }
-            pair.touching = true;
-            let dist = d2.sqrt();
-            // coincident centres have no normal; any fixed choice is as good
-            let n = if dist > 0.0 {
-                d * (1.0 / dist)
-            } else {
-                Vec3::x()
-            };
-            let delta = ra + rb - dist;
-            let r_star = ra * rb / (ra + rb);
-            let m_star = mass[a] * mass[b] / (mass[a] + mass[b]);
-            // one contact point for both, at x_a − ℓ_a n = x_b + ℓ_b n with the
-            // lever arms ℓ = r − δ/2 (ℓ_a + ℓ_b = distance): the torques then
-            // conserve angular momentum exactly, which full radii would not
-            let (la, lb) = (ra - 0.5 * delta, rb - 0.5 * delta);
-            let u = vel[a] - vel[b] - (omega[a] * la + omega[b] * lb).cross(&n);
-            let vn = (dmp.vel[a] - dmp.vel[b]).dot(&n);
-            // the dampers relax the relative motion through both bodies' inertia
-            let inv_m_ab = inv_m[a] + inv_m[b];
-            let compliance = [inv_m_ab, inv_m_ab + la * la * inv_i[a] + lb * lb * inv_i[b]];
-            let ctx = dmp.context(compliance, dmp.rates.pair(a, b));
-            let xi = &mut pair.xi;
-            let f = hertz_mindlin(c, delta, r_star, m_star, &n, vn, &u, dt_hist, &ctx, xi);
-            force[a] += f.force;
-            force[b] -= f.force;
-            dmp.force[a] += f.damping;
-            dmp.force[b] -= f.damping;
-            dmp.rates.add(a, f.rates);
-            dmp.rates.add(b, f.rates);
-            // T = (−ℓ_a n) × F_t on a; on b, (ℓ_b n) × (−F_t): the same sign
-            let nxf = n.cross(&f.tangential);
-            torque[a] -= nxf * la;
-            torque[b] -= nxf * lb;
-            tally.add_pair(delta / ra.min(rb));
-        }
+        let list = &mut self.list;
+        // one dispatch per pair kind and evaluation; the loops are generic
+        crate::with_pair_model!(self.pp, law, roll, {
+            pair_forces(law, roll, list, p, inv_m, inv_i, dmp, dt_hist, &mut tally)
+        });
         let (walls, hist) = (&self.params.walls, &mut self.wall_history);
-        add_wall_forces(walls, &self.pw, p, dmp, hist, dt_hist, &mut tally);
+        crate::with_pair_model!(self.pw, law, roll, {
+            add_wall_forces(walls, law, roll, p, dmp, hist, dt_hist, &mut tally)
+        });
+        for m in &mut self.meshes {
+            let cand = &mut self.mesh_scratch;
+            crate::with_pair_model!(self.pw, law, roll, {
+                mesh_forces(law, roll, m, p, dmp, dt_hist, &mut tally, cand)
+            });
+        }
         dmp.rates.finish();
         self.tally = tally;
     }

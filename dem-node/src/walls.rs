@@ -1,12 +1,14 @@
-//! Sphere–plane-wall contacts with the Hertz–Mindlin law (R* = R, m* = m, the
-//! effective moduli of particle and wall material, test-cards.md).
+//! Sphere–plane-wall contacts with the particle–wall pair's law (R* = R,
+//! m* = m, the effective moduli of particle and wall material, test-cards.md),
+//! generic over the contact and rolling laws like [`crate::pair_forces`].
 //!
 //! The walls are infinite half-spaces; with a handful of planes per case (a box,
 //! a floor) the particle × wall loop is cheaper than any search. Each
 //! (particle, wall) pair owns one history slot, reset to zero when not touching.
 
 use crate::contact::damping::Dampers;
-use crate::contact::hertz_mindlin::{hertz_mindlin, HmCoeffs};
+use crate::contact::rolling::{RollingInput, RollingLaw};
+use crate::contact::ContactLaw;
 use crate::params::{PlaneWall, Vec3};
 use crate::particles::Particles;
 use crate::stats::ContactTally;
@@ -20,17 +22,42 @@ use crate::stats::ContactTally;
 #[derive(Debug, Clone)]
 pub struct WallHistory {
     n_walls: usize,
-    xi: Vec<Vec3>,
-    near: Vec<(u32, u32)>,
+    pub(crate) xi: Vec<Vec3>,
+    /// touching at the last evaluation (a cohesive contact holds past δ = 0)
+    pub(crate) touching: Vec<bool>,
+    /// rolling-spring torque per slot (empty unless the rolling law keeps one)
+    pub(crate) roll: Vec<Vec3>,
+    pub(crate) near: Vec<(u32, u32)>,
 }
 
 impl WallHistory {
     pub fn new(n_particles: usize, n_walls: usize) -> Self {
+        Self::with_rolling_history(n_particles, n_walls, false)
+    }
+
+    /// [`WallHistory::new`] with a rolling-spring slot per pair when `rolling`.
+    pub fn with_rolling_history(n_particles: usize, n_walls: usize, rolling: bool) -> Self {
+        let slots = n_particles * n_walls;
         Self {
             n_walls,
-            xi: vec![Vec3::zeros(); n_particles * n_walls],
+            xi: vec![Vec3::zeros(); slots],
+            touching: vec![false; slots],
+            roll: vec![Vec3::zeros(); if rolling { slots } else { 0 }],
             near: Vec::new(),
         }
+    }
+
+    /// Whether particle `i` touched wall `w` at the last evaluation.
+    pub fn touching(&self, i: usize, w: usize) -> bool {
+        self.touching[i * self.n_walls + w]
+    }
+
+    /// Rolling-spring torque of particle `i` on wall `w` (zero if not kept).
+    pub fn rolling_torque(&self, i: usize, w: usize) -> Vec3 {
+        self.roll
+            .get(i * self.n_walls + w)
+            .copied()
+            .unwrap_or_else(Vec3::zeros)
     }
 
     /// Stored displacement of particle `i` on wall `w`.
@@ -43,10 +70,15 @@ impl WallHistory {
         self.near.clear();
         for (i, (x, r)) in pos.iter().zip(radius).enumerate() {
             for (w, wall) in walls.iter().enumerate() {
+                let slot = i * self.n_walls + w;
                 if wall.distance(x) < r + skin {
                     self.near.push((i as u32, w as u32));
                 } else {
-                    self.xi[i * self.n_walls + w] = Vec3::zeros();
+                    self.xi[slot] = Vec3::zeros();
+                    self.touching[slot] = false;
+                    if let Some(m) = self.roll.get_mut(slot) {
+                        *m = Vec3::zeros();
+                    }
                 }
             }
         }
@@ -66,9 +98,12 @@ impl WallHistory {
 /// A sphere of radius r with centre at signed distance d from the plane overlaps
 /// it by δ = r − d when δ > 0; the normal is the wall normal. The contact point
 /// is taken at x − ℓ n with the lever arm ℓ = r − δ/2, as for particle pairs.
-pub fn add_wall_forces(
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+pub fn add_wall_forces<L: ContactLaw, R: RollingLaw>(
     walls: &[PlaneWall],
-    c: &HmCoeffs,
+    c: &L,
+    rolling: &R,
     p: &mut Particles,
     dampers: &mut Dampers,
     hist: &mut WallHistory,
@@ -81,11 +116,21 @@ pub fn add_wall_forces(
         let wall = &walls[w];
         let (x, r) = (p.pos[i], p.radius[i]);
         let delta = r - wall.distance(&x);
-        let slot = &mut hist.xi[i * nw + w];
-        if delta <= 0.0 {
-            *slot = Vec3::zeros();
+        let s = i * nw + w;
+        let mut reach = 0.0;
+        if L::COHESIVE && hist.touching[s] {
+            reach = c.reach(r);
+        }
+        if delta <= -reach {
+            hist.xi[s] = Vec3::zeros();
+            hist.touching[s] = false;
+            if R::HISTORY {
+                hist.roll[s] = Vec3::zeros();
+            }
             continue;
         }
+        hist.touching[s] = true;
+        let slot = &mut hist.xi[s];
         let n = wall.normal;
         let arm = r - 0.5 * delta;
         let u = p.vel[i] - p.omega[i].cross(&n) * arm;
@@ -93,9 +138,27 @@ pub fn add_wall_forces(
         let inv_m = 1.0 / p.mass[i];
         let compliance = [inv_m, inv_m + arm * arm / p.inertia[i]];
         let ctx = dampers.context(compliance, dampers.rates.body(i));
-        let f = hertz_mindlin(c, delta, r, p.mass[i], &n, vn, &u, dt_hist, &ctx, slot);
+        let f = c.force(delta, r, p.mass[i], &n, vn, &u, dt_hist, &ctx, slot);
         p.force[i] += f.force;
         p.torque[i] -= n.cross(&f.tangential) * arm;
+        if R::ACTIVE {
+            let input = RollingInput {
+                omega_rel: p.omega[i],
+                n,
+                r_roll: r,
+                f_n: f.normal,
+                k_n: f.stiffness,
+                inertia: p.inertia[i] + p.mass[i] * r * r,
+                dt_hist,
+            };
+            let mut none = Vec3::zeros();
+            let m_hist = if R::HISTORY {
+                &mut hist.roll[s]
+            } else {
+                &mut none
+            };
+            p.torque[i] += rolling.torque(&input, m_hist);
+        }
         dampers.force[i] += f.damping;
         dampers.rates.add(i, f.rates);
         tally.add_wall(delta / r);
@@ -105,6 +168,8 @@ pub fn add_wall_forces(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::hertz_mindlin::HmCoeffs;
+    use crate::contact::rolling::NoRolling;
     use crate::params::{ContactPair, EffectiveModuli, Material};
 
     fn coeffs(mu: f64) -> HmCoeffs {
@@ -113,13 +178,7 @@ mod tests {
             young: 1e8,
             poisson: 0.3,
         };
-        HmCoeffs::new(
-            EffectiveModuli::of(&m, &m),
-            &ContactPair {
-                restitution: 0.5,
-                friction: mu,
-            },
-        )
+        HmCoeffs::new(EffectiveModuli::of(&m, &m), &ContactPair::hertz(0.5, mu))
     }
 
     fn one(z: f64, vel: Vec3, omega: Vec3) -> Particles {
@@ -139,7 +198,7 @@ mod tests {
         h.rebuild(&floor, &p.pos, &p.radius, 1e-4);
         let mut t = ContactTally::default();
         let mut d = Dampers::new(&p.vel, 1e-6);
-        add_wall_forces(&floor, &c, &mut p, &mut d, &mut h, 1e-6, &mut t);
+        add_wall_forces(&floor, &c, &NoRolling, &mut p, &mut d, &mut h, 1e-6, &mut t);
         let expect = 4.0 / 3.0 * c.e_star * 1e-3f64.sqrt() * delta.powf(1.5);
         assert!((p.force[0].z - expect).abs() < 1e-12 * expect);
         assert_eq!(t.walls, 1);
@@ -150,7 +209,7 @@ mod tests {
         h.rebuild(&floor, &q.pos, &q.radius, 1e-4);
         assert!(h.near.is_empty(), "2 mm centre height is beyond the skin");
         let mut d = Dampers::new(&q.vel, 1e-6);
-        add_wall_forces(&floor, &c, &mut q, &mut d, &mut h, 1e-6, &mut t);
+        add_wall_forces(&floor, &c, &NoRolling, &mut q, &mut d, &mut h, 1e-6, &mut t);
         assert_eq!(q.force[0], Vec3::zeros());
         assert_eq!(h.get(0, 0), Vec3::zeros());
     }
@@ -165,7 +224,7 @@ mod tests {
         h.rebuild(&floor, &p.pos, &p.radius, 1e-4);
         let mut t = ContactTally::default();
         let mut d = Dampers::new(&p.vel, 1e-6);
-        add_wall_forces(&floor, &c, &mut p, &mut d, &mut h, 1e-6, &mut t);
+        add_wall_forces(&floor, &c, &NoRolling, &mut p, &mut d, &mut h, 1e-6, &mut t);
         let v_c = -Vec3::new(0.0, 100.0, 0.0).cross(&Vec3::z()) * (1e-3 - 0.5e-5);
         assert!(v_c.x < 0.0);
         // friction opposes the contact-point slip, the torque opposes the spin

@@ -173,6 +173,7 @@ fn inlet_schedule_sets_mass_flow_and_reverses_on_high_face() {
         1e-3,
     );
     params.boundaries[ZMAX] = Boundary::VelocityInlet {
+        profile: crate::InletProfile::Uniform,
         normal_superficial: Schedule::Ramp {
             from: 0.0,
             to: 0.02,

@@ -17,11 +17,27 @@ pub const ZMAX: usize = 5;
 /// Condition on one domain face.
 ///
 /// - `Wall`: no slip, all velocity components zero at the face.
+/// - `MovingWall { velocity }`: no slip on a wall that slides in its own
+///   plane (the lid of a cavity): the gas takes the wall's tangential
+///   velocity; a normal component is ignored (the wall does not move through
+///   the gas).
+/// - `RotatingWall { point, axis, omega }`: no slip on a wall turning about
+///   the axis through `point` along `axis` (unit) at `omega` rad/s: the wall
+///   velocity is ω × (x − point), tangential part only.
 /// - `Slip`: symmetry plane, zero normal velocity and zero tangential stress.
 /// - `VelocityInlet`: prescribed SUPERFICIAL normal velocity `ε u·n_in` \[m/s\]
 ///   (i.e. the volumetric flux per unit face area), positive INTO the domain;
 ///   tangential velocity zero. The interstitial face velocity is this value
 ///   divided by the voidage of the adjacent cell.
+/// - `VelocityInlet` with `profile`: `Uniform`, or `Parabolic`, a product of
+///   parabolas 6s(1−s) across every tangential axis whose two domain faces
+///   are walls (the laminar duct or channel profile), scaled so that the face
+///   mean is the prescribed value.
+/// - `Outflow`: zero normal gradient of all velocity components and of the
+///   pressure; the outflow velocity is the adjacent interior one, scaled each
+///   corrector so that outflow equals inflow plus the voidage change (global
+///   mass conservation, as FLUENT's `outflow`). Use where no pressure level is
+///   known; with no outlet the pressure is fixed by its mean.
 /// - `PressureOutlet`: modified pressure `p' = p − ρ g·(x − origin)` fixed to
 ///   `p` on the face, zero normal gradient of all velocity components.
 /// - `Periodic`: must be set on both faces of an axis; the box is then periodic
@@ -31,9 +47,57 @@ pub const ZMAX: usize = 5;
 pub enum Boundary {
     Wall,
     Slip,
-    VelocityInlet { normal_superficial: Schedule },
-    PressureOutlet { p: f64 },
+    MovingWall {
+        velocity: [f64; 3],
+    },
+    RotatingWall {
+        point: [f64; 3],
+        axis: [f64; 3],
+        omega: f64,
+    },
+    VelocityInlet {
+        normal_superficial: Schedule,
+        profile: InletProfile,
+    },
+    PressureOutlet {
+        p: f64,
+    },
+    Outflow,
     Periodic,
+}
+
+/// Shape of an inlet's normal velocity across the face (see [`Boundary`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InletProfile {
+    #[default]
+    Uniform,
+    Parabolic,
+}
+
+impl Boundary {
+    /// True for a wall with a velocity of its own.
+    pub(crate) fn moves(&self) -> bool {
+        matches!(
+            self,
+            Boundary::MovingWall { .. } | Boundary::RotatingWall { .. }
+        )
+    }
+
+    /// Velocity of a (moving) wall at point `x`; zero for every other kind.
+    pub(crate) fn wall_velocity(&self, x: [f64; 3]) -> [f64; 3] {
+        match self {
+            Boundary::MovingWall { velocity } => *velocity,
+            Boundary::RotatingWall { point, axis, omega } => {
+                let r = [x[0] - point[0], x[1] - point[1], x[2] - point[2]];
+                [
+                    omega * (axis[1] * r[2] - axis[2] * r[1]),
+                    omega * (axis[2] * r[0] - axis[0] * r[2]),
+                    omega * (axis[0] * r[1] - axis[1] * r[0]),
+                ]
+            }
+            _ => [0.0; 3],
+        }
+    }
 }
 
 /// Copy-free classification used by the discretization.
@@ -43,13 +107,17 @@ pub(crate) enum SideKind {
     Slip,
     Inlet,
     Outlet,
+    Outflow,
     Periodic,
 }
 
 impl Boundary {
     pub(crate) fn kind(&self) -> SideKind {
         match self {
-            Boundary::Wall => SideKind::Wall,
+            Boundary::Wall | Boundary::MovingWall { .. } | Boundary::RotatingWall { .. } => {
+                SideKind::Wall
+            }
+            Boundary::Outflow => SideKind::Outflow,
             Boundary::Slip => SideKind::Slip,
             Boundary::VelocityInlet { .. } => SideKind::Inlet,
             Boundary::PressureOutlet { .. } => SideKind::Outlet,
@@ -62,7 +130,26 @@ impl Boundary {
 pub(crate) fn validate(boundaries: &[Boundary; 6]) -> Result<(), GasError> {
     for (face, b) in boundaries.iter().enumerate() {
         match b {
-            Boundary::VelocityInlet { normal_superficial } => normal_superficial.validate()?,
+            Boundary::VelocityInlet {
+                normal_superficial, ..
+            } => normal_superficial.validate()?,
+            Boundary::MovingWall { velocity } => {
+                for v in velocity {
+                    require_finite(*v, "wall velocity")?;
+                }
+            }
+            Boundary::RotatingWall { point, axis, omega } => {
+                for v in point.iter().chain(axis) {
+                    require_finite(*v, "rotating wall axis")?;
+                }
+                require_finite(*omega, "rotating wall omega")?;
+                let n = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+                if (n - 1.0).abs() > 1e-9 {
+                    return Err(GasError::bad(format!(
+                        "rotating wall axis must be a unit vector, |axis| = {n}"
+                    )));
+                }
+            }
             Boundary::PressureOutlet { p } => require_finite(*p, "outlet pressure")?,
             _ => {}
         }
@@ -125,6 +212,7 @@ mod tests {
         assert!(validate(&b).is_err());
         b[ZMAX] = Boundary::PressureOutlet { p: 0.0 };
         b[ZMIN] = Boundary::VelocityInlet {
+            profile: InletProfile::Uniform,
             normal_superficial: Schedule::Steps {
                 times: vec![],
                 values: vec![],
@@ -132,6 +220,35 @@ mod tests {
         };
         assert!(validate(&b).is_err());
         assert_eq!(outward_sign(ZMIN), -1.0);
+        let axis = [0.0, 0.0, 2.0];
+        b[ZMIN] = Boundary::RotatingWall {
+            point: [0.0; 3],
+            axis,
+            omega: 1.0,
+        };
+        assert!(validate(&b).is_err());
         assert_eq!(outward_sign(YMAX), 1.0);
+    }
+}
+
+#[cfg(test)]
+mod wall_tests {
+    use super::*;
+
+    #[test]
+    fn rotating_wall_velocity_is_omega_cross_r() {
+        // ω = 2 rad/s about z through (1, 0, 0): at (1, 1, 5), r = (0, 1, 5),
+        // ω × r = 2 (0·5 − 1·1, 1·0 − 0·5, 0) = (−2, 0, 0).
+        let b = Boundary::RotatingWall {
+            point: [1.0, 0.0, 0.0],
+            axis: [0.0, 0.0, 1.0],
+            omega: 2.0,
+        };
+        assert_eq!(b.wall_velocity([1.0, 1.0, 5.0]), [-2.0, 0.0, 0.0]);
+        let m = Boundary::MovingWall {
+            velocity: [1.0, 0.0, 0.0],
+        };
+        assert_eq!(m.wall_velocity([3.0, 4.0, 5.0]), [1.0, 0.0, 0.0]);
+        assert_eq!(Boundary::Wall.wall_velocity([1.0; 3]), [0.0; 3]);
     }
 }

@@ -10,6 +10,7 @@
 //! and the solution's mean is set to zero.
 
 use crate::error::GasError;
+use crate::multigrid::Multigrid;
 pub(crate) use crate::stencil::Preconditioner;
 use crate::stencil::{Factors, StencilMatrix};
 
@@ -27,6 +28,11 @@ pub(crate) struct CgWorkspace {
     p: Vec<f64>,
     q: Vec<f64>,
     factors: Factors,
+    /// Multigrid hierarchy (for `Preconditioner::Multigrid` and the
+    /// stationary multigrid solve).
+    pub mg: Option<Multigrid>,
+    /// Active (gas) cells: the singular projection works on these only.
+    pub active: Option<Vec<bool>>,
 }
 
 impl CgWorkspace {
@@ -38,17 +44,55 @@ impl CgWorkspace {
             p: z(),
             q: z(),
             factors: Factors::new(n),
+            mg: None,
+            active: None,
         }
     }
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// z = M⁻¹ r for every preconditioner kind.
+fn apply_preconditioner(
+    a: &StencilMatrix,
+    prec: Preconditioner,
+    factors: &Factors,
+    mg: &mut Option<Multigrid>,
+    r: &[f64],
+    z: &mut [f64],
+) {
+    match (prec, mg) {
+        (Preconditioner::Multigrid, Some(mg)) => mg.apply(a, r, z),
+        _ => a.precondition(prec, factors, r, z),
+    }
 }
 
-fn remove_mean(x: &mut [f64]) {
-    let m = x.iter().sum::<f64>() / x.len() as f64;
-    x.iter_mut().for_each(|v| *v -= m);
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    crate::parallel::dot(a, b)
+}
+
+/// Subtracts the mean over the active cells (all when `active` is `None`)
+/// from those cells.
+fn remove_mean(x: &mut [f64], active: Option<&[bool]>) {
+    match active {
+        None => {
+            let m = x.iter().sum::<f64>() / x.len() as f64;
+            x.iter_mut().for_each(|v| *v -= m);
+        }
+        Some(act) => {
+            let (mut s, mut n) = (0.0, 0usize);
+            for (v, &a) in x.iter().zip(act) {
+                if a {
+                    s += v;
+                    n += 1;
+                }
+            }
+            let m = if n > 0 { s / n as f64 } else { 0.0 };
+            for (v, &a) in x.iter_mut().zip(act) {
+                if a {
+                    *v -= m;
+                }
+            }
+        }
+    }
 }
 
 /// Solves `A x = b` from the initial guess in `x` until `‖b − A x‖ ≤ tol R`,
@@ -72,7 +116,7 @@ pub(crate) fn solve(
     what: &'static str,
 ) -> Result<CgOutcome, GasError> {
     if singular {
-        remove_mean(b);
+        remove_mean(b, ws.active.as_deref());
     }
     let norm_b = dot(b, b).sqrt();
     if norm_b == 0.0 {
@@ -89,8 +133,18 @@ pub(crate) fn solve(
         p,
         q,
         factors,
+        mg,
+        active,
     } = ws;
-    a.factor(prec, factors);
+    match (prec, mg.as_mut()) {
+        (Preconditioner::Multigrid, Some(m)) => m.update(a),
+        (Preconditioner::Multigrid, None) => {
+            return Err(GasError::bad(
+                "multigrid preconditioner without a hierarchy",
+            ))
+        }
+        _ => a.factor(prec, factors),
+    }
     z.fill(0.0);
     a.apply(x, q);
     for c in 0..b.len() {
@@ -100,7 +154,7 @@ pub(crate) fn solve(
     let mut res = dot(r, r).sqrt() / norm_b;
     let mut it = 0;
     if res > tol {
-        a.precondition(prec, factors, r, z);
+        apply_preconditioner(a, prec, factors, mg, r, z);
         p.copy_from_slice(z);
         let mut rz = dot(r, z);
         while it < max_iter {
@@ -113,15 +167,12 @@ pub(crate) fn solve(
                 break;
             }
             let alpha = rz / pq;
-            for c in 0..b.len() {
-                x[c] += alpha * p[c];
-                r[c] -= alpha * q[c];
-            }
+            crate::parallel::axpy2(x, p, r, q, alpha);
             res = dot(r, r).sqrt() / norm_b;
             if res <= tol {
                 break;
             }
-            a.precondition(prec, factors, r, z);
+            apply_preconditioner(a, prec, factors, mg, r, z);
             let rz_new = dot(r, z);
             let beta = rz_new / rz;
             rz = rz_new;
@@ -131,7 +182,69 @@ pub(crate) fn solve(
         }
     }
     if singular {
-        remove_mean(x);
+        remove_mean(x, active.as_deref());
+    }
+    if res <= tol {
+        Ok(CgOutcome {
+            iterations: it,
+            residual: res,
+        })
+    } else {
+        Err(GasError::NotConverged {
+            what,
+            iterations: it,
+            residual: res,
+        })
+    }
+}
+
+/// Multigrid alone: V-cycles on `A x = b` until `‖b − A x‖ ≤ tol R` (same
+/// conventions as [`solve`]); errors with `NotConverged` after `max_iter`
+/// cycles.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn solve_multigrid(
+    a: &StencilMatrix,
+    b: &mut [f64],
+    x: &mut [f64],
+    reference: f64,
+    tol: f64,
+    max_iter: usize,
+    singular: bool,
+    ws: &mut CgWorkspace,
+    what: &'static str,
+) -> Result<CgOutcome, GasError> {
+    if singular {
+        remove_mean(b, ws.active.as_deref());
+    }
+    let norm_b = dot(b, b).sqrt();
+    if norm_b == 0.0 {
+        x.fill(0.0);
+        return Ok(CgOutcome {
+            iterations: 0,
+            residual: 0.0,
+        });
+    }
+    let norm_b = norm_b.max(reference);
+    let Some(mg) = ws.mg.as_mut() else {
+        return Err(GasError::bad("multigrid solve without a hierarchy"));
+    };
+    mg.update(a);
+    let mut it = 0;
+    let mut res;
+    loop {
+        a.apply(x, &mut ws.q);
+        for c in 0..b.len() {
+            ws.r[c] = b[c] - ws.q[c];
+        }
+        res = dot(&ws.r, &ws.r).sqrt() / norm_b;
+        if res <= tol || it >= max_iter || !res.is_finite() {
+            break;
+        }
+        mg.cycle(a, b, x);
+        it += 1;
+    }
+    if singular {
+        remove_mean(x, ws.active.as_deref());
     }
     if res <= tol {
         Ok(CgOutcome {

@@ -41,7 +41,14 @@ impl GasSolver {
         self.flow
             .begin_step(&self.topo, &self.fields, &self.params.boundaries, t_new);
         for d in 0..3 {
-            self.mom[d].assemble(d, &self.topo, self.phys, &self.fields, &self.flow);
+            self.mom[d].assemble(
+                d,
+                &self.topo,
+                self.phys,
+                &self.fields,
+                &self.flow,
+                &self.params.boundaries,
+            );
             let (sweeps, res) = self.mom[d].solve(
                 d,
                 &self.topo,
@@ -87,6 +94,8 @@ impl GasSolver {
                 &self.mom[1].work[..],
                 &self.mom[2].work[..],
             ];
+            self.flow
+                .set_outflow(&self.topo, &self.fields, self.params.dt, uhat);
             self.pres.assemble_rhs(
                 &self.topo,
                 &self.flow,
@@ -123,7 +132,14 @@ impl GasSolver {
             .begin_step(&self.topo, &self.fields, &self.params.boundaries, t_new);
         for outer in 0..max_outer {
             for d in 0..3 {
-                self.mom[d].assemble(d, &self.topo, self.phys, &self.fields, &self.flow);
+                self.mom[d].assemble(
+                    d,
+                    &self.topo,
+                    self.phys,
+                    &self.fields,
+                    &self.flow,
+                    &self.params.boundaries,
+                );
             }
             if outer > 0 {
                 let res = (0..3)
@@ -156,6 +172,8 @@ impl GasSolver {
                 &self.mom[1].work[..],
                 &self.mom[2].work[..],
             ];
+            self.flow
+                .set_outflow(&self.topo, &self.fields, self.params.dt, ustar);
             // Correction is zero on outlets: their value is already in p.
             self.pres.assemble_rhs(
                 &self.topo,

@@ -20,10 +20,14 @@ pub struct ParticleInput<'a> {
 /// `eps` the value the step advances to (ε^{n+1}).
 pub(crate) struct ParticleFields {
     pub eps_old: Vec<f64>,
+    /// ε one step earlier (ε^{n−1}, BDF2).
+    pub eps_old2: Vec<f64>,
     pub eps: Vec<f64>,
     pub us: Vec<[f64; 3]>,
     pub k: Vec<f64>,
     pub s: Vec<[f64; 3]>,
+    /// Time-derivative weights of the current step (see `Physics::time`).
+    pub time: [f64; 3],
     loaded: bool,
 }
 
@@ -32,7 +36,9 @@ impl ParticleFields {
     pub fn new(n: usize) -> Self {
         ParticleFields {
             eps_old: vec![1.0; n],
+            eps_old2: vec![1.0; n],
             eps: vec![1.0; n],
+            time: [1.0, 1.0, 0.0],
             us: vec![[0.0; 3]; n],
             k: vec![0.0; n],
             s: vec![[0.0; 3]; n],
@@ -87,14 +93,24 @@ impl ParticleFields {
         self.s.copy_from_slice(input.explicit_source);
         if !self.loaded {
             self.eps_old.copy_from_slice(input.voidage);
+            self.eps_old2.copy_from_slice(input.voidage);
             self.loaded = true;
         }
         Ok(())
     }
 
-    /// End of a step: ε^n ← ε^{n+1}.
+    /// End of a step: ε^{n−1} ← ε^n ← ε^{n+1}.
     pub fn advance(&mut self) {
+        self.eps_old2.copy_from_slice(&self.eps_old);
         self.eps_old.copy_from_slice(&self.eps);
+    }
+
+    /// Δt ∂ε/∂t of cell `c` in the current time scheme,
+    /// c0 ε^{n+1} − c1 ε^n + c2 ε^{n−1}.
+    #[inline]
+    pub fn rate(&self, c: usize) -> f64 {
+        let [c0, c1, c2] = self.time;
+        c0 * self.eps[c] - c1 * self.eps_old[c] + c2 * self.eps_old2[c]
     }
 }
 

@@ -8,28 +8,39 @@
 //! with u the interstitial gas velocity and p' = p − ρ g·(x − origin) the
 //! modified pressure (the hydrostatic part ερg is absorbed into −ε∇p').
 //!
-//! Discretization: uniform Cartesian grid, staggered (MAC) velocities, backward
-//! Euler, upwind convection, central diffusion, PISO (or SIMPLEC) coupling,
-//! pressure by preconditioned conjugate gradients. Physics only: no transport,
-//! no file I/O.
+//! ("model B", −∇p in the gas, is the other choice: [`Formulation`]).
 //!
-//! Module map: `grid`, `boundary`, `schedule` (inputs); `topology` (static
-//! connectivity); `fields` (DEM fields), `flow` (face state); `momentum`,
-//! `pressure`, `cg` (discrete operators and solvers); `coupling` (PISO and
-//! SIMPLEC steps); `solver` (public object), `output` (accessors).
+//! Discretization: structured Cartesian grid, uniform or stretched per axis,
+//! with blocked (solid) cells for tubes and casings; staggered (MAC)
+//! velocities; backward Euler or BDF2; upwind, central or van Leer (TVD)
+//! convection by deferred correction; central diffusion; PISO or SIMPLEC
+//! coupling; the pressure equation by multigrid-preconditioned conjugate
+//! gradients (or IC-CG, or multigrid alone). Physics only: no transport, no
+//! file I/O.
+//!
+//! Module map: `grid`, `geometry`, `boundary`, `schedule`, `options`
+//! (inputs); `topology` (static connectivity and metric); `fields` (DEM
+//! fields), `flow` (face state); `momentum`, `pressure`, `stencil`, `cg`,
+//! `multigrid` (discrete operators and solvers); `coupling` (PISO and SIMPLEC
+//! steps); `solver` (public object), `output` (accessors).
 
 // Index loops over several parallel arrays read more clearly than zips here.
 #![allow(clippy::needless_range_loop)]
 
 mod boundary;
 mod cg;
+pub mod checkpoint;
 mod coupling;
 mod error;
 mod fields;
 mod flow;
+mod geometry;
 mod grid;
 mod momentum;
+mod multigrid;
+mod options;
 mod output;
+mod parallel;
 mod pressure;
 mod schedule;
 mod solver;
@@ -39,15 +50,19 @@ mod topology;
 #[cfg(test)]
 mod balance_tests;
 #[cfg(test)]
+mod feature_tests;
+#[cfg(test)]
 mod test_support;
 #[cfg(test)]
 mod transient_tests;
 #[cfg(test)]
 mod validation_tests;
 
-pub use boundary::{Boundary, XMAX, XMIN, YMAX, YMIN, ZMAX, ZMIN};
+pub use boundary::{Boundary, InletProfile, XMAX, XMIN, YMAX, YMIN, ZMAX, ZMIN};
 pub use error::GasError;
 pub use fields::ParticleInput;
+pub use geometry::geometric_widths;
 pub use grid::Grid;
+pub use options::{Convection, Formulation, GasOptions, PressureSolver, TimeScheme};
 pub use schedule::Schedule;
 pub use solver::{Algorithm, GasParams, GasSolver, StepReport, MOMENTUM_MAX_SWEEPS};

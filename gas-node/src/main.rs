@@ -2,67 +2,70 @@
 //! protocol. Started by the coupler (`gas-node run --case … --run-id … --out …`).
 
 use anyhow::{Context, Result};
-use coupler::case::{self, Boundary as CaseBoundary, Case, Schedule as CaseSchedule};
+use coupler::case::{self, Case, DragLaw as CaseDrag, Schedule as CaseSchedule};
 use coupler::node::{self, NodeBehaviour};
 use coupler::output::{write_grid_vtu, FieldData, PvdCollection};
 use coupler::protocol::fields::{DemFields, GasFields};
 use coupler::protocol::{GridSpec, Handshake, Role, PROTOCOL_VERSION};
-use coupler::transport::RunConfig;
-use gas_node::{Algorithm, Boundary, GasParams, GasSolver, Grid, ParticleInput, Schedule};
+use gas_node::{GasSolver, ParticleInput};
+use std::io::Write;
 use std::path::PathBuf;
 
+#[path = "node/setup.rs"]
+mod setup;
+
 fn main() {
-    node::node_main("gas-node", serve);
+    node::node_main("gas-node", Role::Gas, build);
 }
 
-fn serve(case_path: &std::path::Path, run_id: &str, out: PathBuf) -> Result<()> {
+fn build(case_path: &std::path::Path, out: PathBuf) -> Result<Box<dyn NodeBehaviour>> {
     let case = case::load(case_path)?;
-    let (gas, coupling) = match (&case.gas, &case.coupling) {
-        (Some(g), Some(c)) => (g, c),
-        _ => anyhow::bail!("case {} has no [gas] section: nothing for a gas node to do", case.name),
-    };
-    let schedule = |s: &CaseSchedule| match s {
-        CaseSchedule::Constant(v) => Schedule::Constant(*v),
-        CaseSchedule::Ramp { from, to, t_start, t_end } => Schedule::Ramp { from: *from, to: *to, t0: *t_start, t1: *t_end },
-        CaseSchedule::Steps { times, values } => Schedule::Steps { times: times.clone(), values: values.clone() },
-    };
-    let boundaries: [Boundary; 6] = std::array::from_fn(|i| match &gas.boundaries[i] {
-        CaseBoundary::Wall => Boundary::Wall,
-        CaseBoundary::Slip => Boundary::Slip,
-        CaseBoundary::VelocityInlet(s) => Boundary::VelocityInlet { normal_superficial: schedule(s) },
-        CaseBoundary::PressureOutlet(p) => Boundary::PressureOutlet { p: *p },
-    });
-    let coupler::case::Algorithm::Piso { correctors } = gas.algorithm;
+    let params = setup::params(&case)?;
+    let (gas, coupling) = (case.gas.as_ref().expect("checked"), case.coupling.as_ref().expect("checked"));
     let g = &coupling.grid;
-    let params = GasParams {
-        density: gas.density,
-        viscosity: gas.viscosity,
-        gravity: case.run.gravity,
-        dt: case.run.coupling_interval,
-        grid: Grid { origin: g.origin, spacing: g.spacing, cells: g.cells },
-        boundaries,
-        algorithm: Algorithm::Piso { correctors },
-        pressure_tolerance: gas.pressure_tolerance,
-        pressure_max_iter: gas.pressure_max_iter,
-        momentum_tolerance: gas.momentum_tolerance,
-    };
-    let solver = GasSolver::new(params).context("setting up the gas solver")?;
     let n = g.n_cells();
-    eprintln!("gas-node: {} cells ({} × {} × {}), dt = {} s", n, g.cells[0], g.cells[1], g.cells[2], case.run.coupling_interval);
+    eprintln!("gas-node: {}", setup::describe(&params));
+    let mut solver = GasSolver::new(params).context("setting up the gas solver")?;
+    if let Some(field) = setup::initial_field(&case) {
+        solver.set_velocity(field);
+    }
+    let frozen = setup::frozen_voidage(&case, n)?.map(|(eps, d)| {
+        let law = match coupling.drag {
+            CaseDrag::SchillerNaumann => dem_node::DragLaw::SchillerNaumann,
+            CaseDrag::DiFelice => dem_node::DragLaw::DiFelice,
+            CaseDrag::Gidaspow => dem_node::DragLaw::Gidaspow,
+        };
+        FrozenBed { eps, d, law }
+    });
+    let mut dem = DemFields::empty(n);
+    if let Some(fb) = &frozen {
+        dem.voidage.copy_from_slice(&fb.eps);
+    }
     let mut node = GasNode {
         spec: g.to_spec(),
         inlet: gas.inlet().map(|(f, s)| (f, s.clone())),
         outlet: gas.outlet(),
         solver,
-        dem: DemFields::empty(n),
+        dem,
         out_fields: GasFields::quiescent(n, [0.0; 3]),
         pvd: PvdCollection::new(out.join("fields.pvd")),
         out,
         time: 0.0,
+        frozen,
         case: case.clone(),
     };
-    node::serve(Role::Gas, &RunConfig { run_id: run_id.into() }, Some(n), true, &mut node)?;
-    Ok(())
+    node.exchange_frozen().map_err(anyhow::Error::msg)?;
+    Ok(Box::new(node))
+}
+
+/// A packed bed with no DEM: fixed voidage, particles at rest, the exchange
+/// coefficient K = (1 − ε) β_p / V_p of the case's drag law at the gas's own
+/// interstitial speed (the same per-particle law and the same K_sl = Σβ_p/V
+/// as the DEM side uses), re-evaluated before every step (Picard).
+struct FrozenBed {
+    eps: Vec<f64>,
+    d: f64,
+    law: dem_node::DragLaw,
 }
 
 struct GasNode {
@@ -76,6 +79,48 @@ struct GasNode {
     out: PathBuf,
     pvd: PvdCollection,
     time: f64,
+    frozen: Option<FrozenBed>,
+}
+
+impl GasNode {
+    /// Frozen bed: the exchange coefficient from the current gas velocity.
+    fn exchange_frozen(&mut self) -> Result<(), String> {
+        let Some(fb) = &self.frozen else { return Ok(()) };
+        let gas = self.case.gas.as_ref().expect("gas case");
+        let vp = std::f64::consts::PI * fb.d.powi(3) / 6.0;
+        let f = &mut self.out_fields;
+        self.solver.cell_velocity(&mut f.velocity);
+        for c in 0..fb.eps.len() {
+            let slip = f.velocity[c].iter().map(|x| x * x).sum::<f64>().sqrt();
+            let e = fb.eps[c];
+            self.dem.k_sl[c] = if e < 1.0 { (1.0 - e) * dem_node::drag::beta_p(fb.law, gas.density, gas.viscosity, fb.d, e, slip) / vp } else { 0.0 };
+        }
+        self.solver
+            .set_particles(ParticleInput {
+                voidage: &self.dem.voidage,
+                particle_velocity: &self.dem.particle_velocity,
+                k_sl: &self.dem.k_sl,
+                explicit_source: &self.dem.explicit_source,
+            })
+            .map_err(|e| e.to_string())
+    }
+
+    /// `gas_final.csv`: cell centre, interstitial velocity (cell-centred) and
+    /// modified pressure of every cell, x fastest (for verification scripts).
+    fn write_final(&mut self) -> Result<(), String> {
+        let n = self.spec.n_cells();
+        let mut v = vec![[0.0; 3]; n];
+        self.solver.cell_velocity(&mut v);
+        let p = self.solver.modified_pressure();
+        let path = self.out.join("gas_final.csv");
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?);
+        let mut text = String::from("x,y,z,u,v,w,p\n");
+        for c in 0..n {
+            let x = self.solver.cell_centre(c);
+            text.push_str(&format!("{:?},{:?},{:?},{:?},{:?},{:?},{:?}\n", x[0], x[1], x[2], v[c][0], v[c][1], v[c][2], p[c]));
+        }
+        w.write_all(text.as_bytes()).and_then(|_| w.flush()).map_err(|e| format!("{}: {e}", path.display()))
+    }
 }
 
 impl NodeBehaviour for GasNode {
@@ -90,7 +135,22 @@ impl NodeBehaviour for GasNode {
     }
 
     fn monitor_names(&self) -> Vec<String> {
-        let mut names: Vec<String> = ["inlet_velocity", "p_inlet", "p_outlet", "dp", "pressure_iterations", "pressure_residual", "continuity_error"].map(String::from).to_vec();
+        let mut names: Vec<String> = [
+            "inlet_velocity",
+            "p_inlet",
+            "p_outlet",
+            "dp",
+            "pressure_iterations",
+            "pressure_residual",
+            "pressure_seconds",
+            "continuity_error",
+            "kinetic_energy",
+            "courant",
+            "momentum_sweeps",
+            "outer_iterations",
+        ]
+        .map(String::from)
+        .to_vec();
         if self.case.monitors.bed_window.is_some() {
             names.extend(["p_lo".to_string(), "p_hi".to_string()]);
         }
@@ -111,6 +171,7 @@ impl NodeBehaviour for GasNode {
 
     fn advance(&mut self, step: u64, time: f64) -> Result<Vec<f64>, String> {
         let r = self.solver.step().map_err(|e| e.to_string())?;
+        self.exchange_frozen()?;
         self.solver.check_finite().map_err(|e| format!("step {step}: {e}"))?;
         self.time = time;
         // Pressure drop measured between the inlet face and the outlet face
@@ -118,7 +179,20 @@ impl NodeBehaviour for GasNode {
         let (fi, fo) = (self.inlet.as_ref().map(|x| x.0).unwrap_or(4), self.outlet.unwrap_or(5));
         let (pi, po) = (self.solver.face_mean_pressure(fi), self.solver.face_mean_pressure(fo));
         let u_in = self.inlet.as_ref().map(|(_, s)| s.value(time)).unwrap_or(0.0);
-        let mut m = vec![u_in, pi, po, pi - po, r.pressure_iterations as f64, r.pressure_residual, r.continuity_error];
+        let mut m = vec![
+            u_in,
+            pi,
+            po,
+            pi - po,
+            r.pressure_iterations as f64,
+            r.pressure_residual,
+            r.pressure_seconds,
+            r.continuity_error,
+            self.solver.kinetic_energy(),
+            r.courant,
+            r.momentum_sweeps as f64,
+            r.outer_iterations as f64,
+        ];
         if let Some([lo, hi]) = self.case.monitors.bed_window {
             m.push(layer_pressure_at(&self.spec, self.solver.modified_pressure(), lo));
             m.push(layer_pressure_at(&self.spec, self.solver.modified_pressure(), hi));
@@ -154,6 +228,20 @@ impl NodeBehaviour for GasNode {
     }
 
     fn finish(&mut self) -> Result<(), String> {
+        self.write_final()
+    }
+
+    /// The solver's state (`gas_node::checkpoint`) and the node's clock.
+    fn save_checkpoint(&mut self) -> Result<Vec<u8>, String> {
+        let state = gas_node::checkpoint::capture(&self.solver).to_bytes();
+        Ok(coupler::checkpoint::join(&[&state, &coupler::checkpoint::f64_bytes(&[self.time])]))
+    }
+
+    fn load_checkpoint(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let [state, time] = coupler::checkpoint::split::<2>(bytes)?;
+        let state = gas_node::checkpoint::GasState::from_bytes(&state).map_err(|e| e.to_string())?;
+        gas_node::checkpoint::restore(&mut self.solver, state).map_err(|e| e.to_string())?;
+        self.time = coupler::checkpoint::bytes_f64(&time)?.first().copied().ok_or("no clock in the gas checkpoint")?;
         Ok(())
     }
 }

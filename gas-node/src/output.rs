@@ -32,7 +32,7 @@ impl GasSolver {
         let rho = self.params.density;
         let grav = self.params.gravity;
         for (c, o) in out.iter_mut().enumerate().take(g.n_cells()) {
-            let x = g.cell_centre(c);
+            let x = self.topo.geom.centre(g.cell_ijk(c));
             let hydro: f64 = (0..3).map(|a| rho * grav[a] * (x[a] - g.origin[a])).sum();
             *o = self.p[c] + hydro;
         }
@@ -56,7 +56,9 @@ impl GasSolver {
                     (Some(a), None) | (None, Some(a)) => a,
                     (None, None) => 0.0,
                 };
-                o[d] = grad + rho * self.params.gravity[d];
+                // An imposed mean gradient (body force f = −∇p̄) is part of
+                // the pressure the particles feel.
+                o[d] = grad + rho * self.params.gravity[d] - self.params.options.body_force[d];
             }
         }
     }
@@ -64,15 +66,63 @@ impl GasSolver {
     /// ∂p'/∂x_d on face `f` of component `d`, where the discretization defines one.
     fn face_gradient(&self, d: usize, f: usize) -> Option<f64> {
         let st = &self.topo.comps[d];
-        let h = self.topo.grid.spacing[d];
+        let i = self.topo.grid.face_ijk(d, f)[d];
         match st.role[f] {
-            Role::Interior => Some(MomentumSystem::dp(&self.topo, d, f, &self.p, &self.p_out) / h),
+            Role::Interior => Some(
+                MomentumSystem::dp(&self.topo, d, f, &self.p, &self.p_out)
+                    / self.topo.geom.dc[d][i],
+            ),
             Role::Outlet(_) => {
-                Some(MomentumSystem::dp(&self.topo, d, f, &self.p, &self.p_out) / (0.5 * h))
+                let w = self.topo.geom.w[d][i.min(self.topo.grid.cells[d] - 1)];
+                Some(MomentumSystem::dp(&self.topo, d, f, &self.p, &self.p_out) / (0.5 * w))
             }
             Role::Copy(m) => self.face_gradient(d, m),
             Role::Fixed(_) => None,
         }
+    }
+
+    /// Centre of cell `c` (stretched grids included) \[m\].
+    pub fn cell_centre(&self, c: usize) -> [f64; 3] {
+        self.topo.geom.centre(self.topo.grid.cell_ijk(c))
+    }
+
+    /// Volume of cell `c` \[m³\].
+    pub fn cell_volume(&self, c: usize) -> f64 {
+        self.topo.geom.volume(self.topo.grid.cell_ijk(c))
+    }
+
+    /// True when cell `c` is gas (not blocked by the mask).
+    pub fn cell_active(&self, c: usize) -> bool {
+        self.topo.active[c]
+    }
+
+    /// Total kinetic energy of the gas ½ ρ Σ ε |u|² V over the active cells,
+    /// from the face velocities (each component summed over its own
+    /// staggered volumes, so no interpolation error enters) \[J\].
+    pub fn kinetic_energy(&self) -> f64 {
+        let g = &self.topo.grid;
+        let mut e = 0.0;
+        for d in 0..3 {
+            let st = &self.topo.comps[d];
+            for f in 0..st.role.len() {
+                if matches!(st.role[f], Role::Copy(_)) {
+                    continue;
+                }
+                let fijk = g.face_ijk(d, f);
+                let len = if st.lo[f] != NONE && st.hi[f] != NONE {
+                    self.topo.geom.dc[d][fijk[d]]
+                } else {
+                    0.5 * self.topo.geom.w[d][fijk[d].min(g.cells[d] - 1)]
+                };
+                let vol = self.topo.geom.face_area(d, fijk) * len;
+                e += 0.5
+                    * self.params.density
+                    * self.flow.eps[d][f]
+                    * self.flow.u[d][f].powi(2)
+                    * vol;
+            }
+        }
+        e
     }
 
     /// Modified pressure p' = p − ρ g·(x − origin) per cell \[Pa\].

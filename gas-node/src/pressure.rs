@@ -60,31 +60,58 @@ impl PressureSystem {
         report: &mut crate::solver::StepReport,
         what: &'static str,
     ) -> Result<(), GasError> {
-        let out = crate::cg::solve(
-            &self.mat,
-            &mut self.rhs,
-            x,
-            self.gross,
-            params.pressure_tolerance,
-            params.pressure_max_iter,
-            singular,
-            precond,
-            &mut self.ws,
-            what,
-        )?;
+        let t0 = std::time::Instant::now();
+        let out = if params.options.pressure_solver == crate::options::PressureSolver::Mg {
+            crate::cg::solve_multigrid(
+                &self.mat,
+                &mut self.rhs,
+                x,
+                self.gross,
+                params.pressure_tolerance,
+                params.pressure_max_iter,
+                singular,
+                &mut self.ws,
+                what,
+            )?
+        } else {
+            crate::cg::solve(
+                &self.mat,
+                &mut self.rhs,
+                x,
+                self.gross,
+                params.pressure_tolerance,
+                params.pressure_max_iter,
+                singular,
+                precond,
+                &mut self.ws,
+                what,
+            )?
+        };
+        report.pressure_seconds += t0.elapsed().as_secs_f64();
         report.pressure_iterations += out.iterations;
         report.pressure_residual = out.residual;
         Ok(())
     }
 
-    pub fn new(topo: &Topology) -> Self {
+    pub fn new(topo: &Topology, multigrid: bool) -> Self {
         let n = topo.grid.n_cells();
+        let mut ws = CgWorkspace::new(n);
+        if multigrid {
+            ws.mg = Some(crate::multigrid::Multigrid::new(
+                topo.grid.cells,
+                topo.periodic,
+                &topo.active,
+            ));
+        }
+        if topo.masked {
+            ws.active = Some(topo.active.clone());
+        }
         PressureSystem {
             mat: StencilMatrix::new(topo.cell_nb.clone()),
             rhs: vec![0.0; n],
             gross: 0.0,
             gross_c: vec![0.0; n],
-            ws: CgWorkspace::new(n),
+            ws,
             dcoef: std::array::from_fn(|d| vec![0.0; topo.grid.n_faces(d)]),
         }
     }
@@ -101,9 +128,9 @@ impl PressureSystem {
         self.mat.off.iter_mut().for_each(|o| *o = [0.0; 6]);
         for d in 0..3 {
             let st = &topo.comps[d];
-            let area = topo.grid.face_area(d);
             let m = &mom[d];
             for &f in &st.unknowns {
+                let area = st.area[f];
                 let a = match kind {
                     Consistency::Piso => m.ap[f],
                     Consistency::Simplec => m.ap[f] - m.anb[f].iter().sum::<f64>(),
@@ -153,16 +180,23 @@ impl PressureSystem {
         dt: f64,
         p_out: &[f64; 6],
     ) {
-        let v = topo.grid.cell_volume();
+        let g = &topo.grid;
         for c in 0..self.rhs.len() {
-            self.rhs[c] = -(fields.eps[c] - fields.eps_old[c]) * v / dt;
+            let v = topo.geom.volume(g.cell_ijk(c));
+            // A blocked cell holds no gas: its row is the identity with a zero
+            // right-hand side, decoupled from its neighbours.
+            self.rhs[c] = if topo.active[c] {
+                -fields.rate(c) * v / dt
+            } else {
+                0.0
+            };
             self.gross_c[c] = self.rhs[c].abs();
         }
         for d in 0..3 {
             let st = &topo.comps[d];
-            let area = topo.grid.face_area(d);
             for f in 0..st.role.len() {
                 let (lo, hi) = (st.lo[f], st.hi[f]);
+                let area = st.area[f];
                 let flux = match st.role[f] {
                     Role::Interior | Role::Outlet(_) => flow.eps[d][f] * area * vel[d][f],
                     Role::Fixed(_) => flow.phi[d][f],

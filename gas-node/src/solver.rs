@@ -7,8 +7,10 @@ use crate::cg::Preconditioner;
 use crate::error::{require_finite, require_positive, GasError};
 use crate::fields::{ParticleFields, ParticleInput};
 use crate::flow::Flow;
+use crate::geometry::Geometry;
 use crate::grid::Grid;
 use crate::momentum::{MomentumSystem, Physics};
+use crate::options::{GasOptions, PressureSolver, TimeScheme};
 use crate::pressure::PressureSystem;
 use crate::topology::Topology;
 
@@ -49,6 +51,8 @@ pub struct GasParams {
     pub pressure_tolerance: f64,
     pub pressure_max_iter: usize,
     pub momentum_tolerance: f64,
+    /// Schemes, model form, body force, blocked cells, stretching.
+    pub options: GasOptions,
 }
 
 /// Diagnostics of one step.
@@ -69,6 +73,8 @@ pub struct StepReport {
     pub momentum_residual: f64,
     /// Outer iterations (1 for PISO).
     pub outer_iterations: usize,
+    /// Wall-clock seconds spent in the pressure solves of the step.
+    pub pressure_seconds: f64,
 }
 
 /// Gas-phase finite-volume solver (volume-averaged incompressible
@@ -95,6 +101,8 @@ pub struct GasSolver {
     pub(crate) p_out_rel: [f64; 6],
     pub(crate) precond: Preconditioner,
     pub(crate) time: f64,
+    /// Steps taken (BDF2 starts with one Euler step).
+    pub(crate) steps: u64,
 }
 
 impl GasSolver {
@@ -103,8 +111,30 @@ impl GasSolver {
     pub fn new(params: GasParams) -> Result<GasSolver, GasError> {
         validate(&params)?;
         let sides = params.boundaries.each_ref().map(|b| b.kind());
-        let topo = Topology::new(&params.grid, sides);
+        let geom = Geometry::new(&params.grid, params.options.widths.as_ref())?;
         let n = params.grid.n_cells();
+        if !params.options.blocked.is_empty() && params.options.blocked.len() != n {
+            return Err(GasError::bad(format!(
+                "blocked-cell mask has {} entries, the grid {n} cells",
+                params.options.blocked.len()
+            )));
+        }
+        for (a, f) in params.options.body_force.iter().enumerate() {
+            require_finite(
+                *f,
+                if a == 0 {
+                    "body force x"
+                } else if a == 1 {
+                    "body force y"
+                } else {
+                    "body force z"
+                },
+            )?;
+        }
+        let topo = Topology::with_mask(&params.grid, geom, sides, &params.options.blocked);
+        if topo.active.iter().all(|a| !a) {
+            return Err(GasError::bad("every cell is blocked: no gas to solve for"));
+        }
         let p_out = params.boundaries.each_ref().map(|b| match b {
             Boundary::PressureOutlet { p } => *p,
             _ => 0.0,
@@ -113,9 +143,20 @@ impl GasSolver {
             rho: params.density,
             mu: params.viscosity,
             dt: params.dt,
+            gravity: params.gravity,
+            body_force: params.options.body_force,
+            formulation: params.options.formulation,
+            convection: params.options.convection,
+            time: [1.0, 1.0, 0.0],
         };
         let mom = std::array::from_fn(|d| MomentumSystem::new(params.grid.n_faces(d)));
-        let pres = PressureSystem::new(&topo);
+        let use_mg = params.options.pressure_solver != PressureSolver::IcCg;
+        let pres = PressureSystem::new(&topo, use_mg);
+        let precond = if use_mg {
+            Preconditioner::Multigrid
+        } else {
+            Preconditioner::IncompleteCholesky
+        };
         let mut flow = Flow::new(&topo);
         // p' = p_out everywhere is the exact rest state with an outlet.
         let p0 = p_out
@@ -140,8 +181,9 @@ impl GasSolver {
             p_out,
             p_ref: p0,
             p_out_rel: p_out.map(|p| p - p0),
-            precond: Preconditioner::IncompleteCholesky,
+            precond,
             time: 0.0,
+            steps: 0,
             params,
         })
     }
@@ -157,6 +199,14 @@ impl GasSolver {
     /// Advances the gas by one `dt`. On error the gas state is left as far as
     /// the step got and should not be used further.
     pub fn step(&mut self) -> Result<StepReport, GasError> {
+        // BDF2 needs two past levels: its first step is backward Euler.
+        let w = if self.params.options.time_scheme == TimeScheme::Bdf2 && self.steps > 0 {
+            [1.5, 2.0, 0.5]
+        } else {
+            [1.0, 1.0, 0.0]
+        };
+        self.phys.time = w;
+        self.fields.time = w;
         let report = match self.params.algorithm {
             Algorithm::Piso { correctors } => self.piso_step(correctors)?,
             Algorithm::Simplec {
@@ -166,7 +216,31 @@ impl GasSolver {
         };
         self.fields.advance();
         self.time += self.params.dt;
+        self.steps += 1;
         Ok(report)
+    }
+
+    /// Sets the gas velocity from `field(x)` evaluated at every velocity face
+    /// centre (component d on the faces normal to d), e.g. an analytic initial
+    /// condition; fixed boundary faces keep their boundary values. The field
+    /// should be divergence-free: the first step projects it anyway.
+    pub fn set_velocity(&mut self, field: impl Fn([f64; 3]) -> [f64; 3]) {
+        for d in 0..3 {
+            let st = &self.topo.comps[d];
+            for f in 0..st.role.len() {
+                if matches!(
+                    st.role[f],
+                    crate::topology::Role::Interior | crate::topology::Role::Outlet(_)
+                ) {
+                    let x = self.topo.geom.face_centre(d, self.topo.grid.face_ijk(d, f));
+                    self.flow.u[d][f] = field(x)[d];
+                }
+            }
+        }
+        self.flow.update_fluxes(&self.topo);
+        for d in 0..3 {
+            self.flow.u_old[d].copy_from_slice(&self.flow.u[d]);
+        }
     }
 
     /// Simulated time \[s\].

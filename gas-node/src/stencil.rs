@@ -35,6 +35,9 @@ pub(crate) enum Preconditioner {
     #[allow(dead_code)]
     SymmetricGaussSeidel,
     IncompleteCholesky,
+    /// One multigrid V-cycle (`multigrid.rs`); needs the hierarchy in the
+    /// CG workspace.
+    Multigrid,
 }
 
 /// Data of a factored preconditioner, allocated once.
@@ -75,14 +78,15 @@ impl StencilMatrix {
 
     /// y = A x.
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
-        for c in 0..x.len() {
+        // Rows are independent: threaded for large grids (`parallel.rs`).
+        crate::parallel::fill_rows(y, |c| {
             let (nb, off) = (&self.nb[c], &self.off[c]);
             let mut s = self.diag[c] * x[c];
             for k in 0..6 {
                 s -= off[k] * x[nb[k]];
             }
-            y[c] = s;
-        }
+            s
+        });
     }
 
     /// Preconditioner data for `kind`: inverse pivots and the lower/upper

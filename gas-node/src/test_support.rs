@@ -41,6 +41,7 @@ pub fn column(
             side.clone(),
             side,
             Boundary::VelocityInlet {
+                profile: crate::InletProfile::Uniform,
                 normal_superficial: Schedule::Constant(u_in),
             },
             Boundary::PressureOutlet { p: 0.0 },
@@ -49,6 +50,7 @@ pub fn column(
         pressure_tolerance: 1e-12,
         pressure_max_iter: 2000,
         momentum_tolerance: 1e-10,
+        options: crate::GasOptions::default(),
     }
 }
 

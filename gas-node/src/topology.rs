@@ -6,10 +6,15 @@
 //! they do not need.
 
 use crate::boundary::SideKind;
+use crate::geometry::Geometry;
 use crate::grid::Grid;
 
 /// Marker for "no such cell / face".
 pub(crate) const NONE: usize = usize::MAX;
+
+/// Pseudo side number of the walls that blocked cells put inside the domain
+/// (domain faces are 0..6).
+pub(crate) const MASK_SIDE: usize = 6;
 
 /// What a face of one velocity component is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -19,7 +24,8 @@ pub(crate) enum Role {
     /// On pressure-outlet domain face `side`: unknown velocity, one cell, the
     /// pressure on the other side is the outlet's Dirichlet value.
     Outlet(usize),
-    /// On wall, slip or inlet domain face `side`: velocity set each step.
+    /// On wall, slip, inlet or outflow domain face `side`, or on the face of
+    /// a blocked cell (`MASK_SIDE`): velocity set each step.
     Fixed(usize),
     /// High face of a periodic axis: a copy of face `master`.
     Copy(usize),
@@ -30,8 +36,10 @@ pub(crate) enum Role {
 pub(crate) enum Link {
     /// Neighbour face of the same component.
     Face(usize),
-    /// Tangential velocity 0 prescribed half a spacing away (wall or inlet).
-    Dirichlet0,
+    /// Tangential velocity prescribed half a cell away: a wall of domain
+    /// face `side` (its wall velocity), an inlet (zero), or a blocked cell
+    /// (`MASK_SIDE`, zero).
+    Dirichlet(usize),
     /// No coupling: zero gradient (outlet, slip) or a periodic self-image.
     Nothing,
 }
@@ -47,13 +55,29 @@ pub(crate) struct Staggered {
     pub links: Vec<[Link; 6]>,
     /// Same as `links` reduced to neighbour face indices (`NONE` elsewhere).
     pub nb: Vec<[usize; 6]>,
+    /// `nb` with missing neighbours replaced by the face itself (their
+    /// coefficient is zero), as u32 for the Gauss–Seidel kernel.
+    pub nb_self: Vec<[u32; 6]>,
     /// Faces whose velocity is solved for (`Interior` and `Outlet`).
     pub unknowns: Vec<usize>,
+    /// Area of every face \[m²\].
+    pub area: Vec<f64>,
+    /// Per face: length of its staggered control volume along the component
+    /// axis (centre to centre; one cell width on an outlet face) \[m\].
+    pub len: Vec<f64>,
+    /// Per face and slot: the geometric diffusion factor area/distance of the
+    /// control-volume face towards that neighbour (or boundary) \[m\].
+    pub gdiff: Vec<[f64; 6]>,
 }
 
 /// Whole-grid connectivity.
 pub(crate) struct Topology {
     pub grid: Grid,
+    pub geom: Geometry,
+    /// Per cell: true when the cell is gas (not blocked).
+    pub active: Vec<bool>,
+    /// True when some cell is blocked.
+    pub masked: bool,
     pub sides: [SideKind; 6],
     pub periodic: [bool; 3],
     pub comps: [Staggered; 3],
@@ -69,10 +93,28 @@ pub(crate) struct Topology {
 }
 
 impl Topology {
+    #[cfg(test)]
     pub fn new(grid: &Grid, sides: [SideKind; 6]) -> Topology {
+        let geom = Geometry::new(grid, None).expect("uniform grid metric");
+        Topology::with_mask(grid, geom, sides, &[])
+    }
+
+    /// Connectivity with blocked cells (`blocked` empty or one flag per cell).
+    pub fn with_mask(
+        grid: &Grid,
+        geom: Geometry,
+        sides: [SideKind; 6],
+        blocked: &[bool],
+    ) -> Topology {
         let periodic = [0, 1, 2].map(|a| sides[2 * a] == SideKind::Periodic);
+        let active: Vec<bool> = (0..grid.n_cells())
+            .map(|c| blocked.get(c).map(|b| !b).unwrap_or(true))
+            .collect();
         let mut t = Topology {
             grid: grid.clone(),
+            geom,
+            masked: active.iter().any(|a| !a),
+            active,
             sides,
             periodic,
             comps: std::array::from_fn(|_| Staggered {
@@ -81,7 +123,11 @@ impl Topology {
                 hi: Vec::new(),
                 links: Vec::new(),
                 nb: Vec::new(),
+                nb_self: Vec::new(),
                 unknowns: Vec::new(),
+                area: Vec::new(),
+                len: Vec::new(),
+                gdiff: Vec::new(),
             }),
             cell_nb: Vec::with_capacity(grid.n_cells()),
             cell_faces: Vec::with_capacity(grid.n_cells()),
@@ -123,6 +169,22 @@ impl Topology {
         Some(self.grid.cell_index(q))
     }
 
+    /// Kind of domain side `side`, the mask's walls counting as walls.
+    #[inline]
+    pub fn side_kind(&self, side: usize) -> SideKind {
+        if side == MASK_SIDE {
+            SideKind::Wall
+        } else {
+            self.sides[side]
+        }
+    }
+
+    /// True when cell `c` exists and is blocked.
+    #[inline]
+    fn blocked(&self, c: usize) -> bool {
+        c != NONE && !self.active[c]
+    }
+
     /// Face of component `d` on the low (`high = false`) or high side of cell `ijk`.
     #[inline]
     pub fn cell_face(&self, d: usize, ijk: [usize; 3], high: bool) -> usize {
@@ -141,7 +203,11 @@ impl Topology {
             hi: Vec::with_capacity(nf),
             links: Vec::with_capacity(nf),
             nb: Vec::with_capacity(nf),
+            nb_self: Vec::with_capacity(nf),
             unknowns: Vec::new(),
+            area: Vec::with_capacity(nf),
+            len: Vec::with_capacity(nf),
+            gdiff: Vec::with_capacity(nf),
         };
         for f in 0..nf {
             let fijk = g.face_ijk(d, f);
@@ -173,6 +239,13 @@ impl Topology {
                 NONE
             };
             let hi = if pos < n_d { g.cell_index(fijk) } else { NONE };
+            // A face touching a blocked cell is a no-slip wall of the mask.
+            let role = match role {
+                Role::Interior | Role::Outlet(_) if self.blocked(lo) || self.blocked(hi) => {
+                    Role::Fixed(MASK_SIDE)
+                }
+                r => r,
+            };
             let links = match role {
                 Role::Interior | Role::Outlet(_) => self.face_links(d, f, fijk),
                 _ => [Link::Nothing; 6],
@@ -188,9 +261,81 @@ impl Topology {
             st.lo.push(lo);
             st.hi.push(hi);
             st.links.push(links);
+            st.nb_self
+                .push(nb.map(|n| if n == NONE { f as u32 } else { n as u32 }));
             st.nb.push(nb);
         }
+        self.face_metric(d, &mut st);
         st
+    }
+
+    /// Areas, control-volume lengths and diffusion factors of component `d`
+    /// (computed once: the per-step loops then do no index arithmetic).
+    fn face_metric(&self, d: usize, st: &mut Staggered) {
+        let (g, geo) = (&self.grid, &self.geom);
+        for f in 0..st.role.len() {
+            let fijk = g.face_ijk(d, f);
+            let area_d = geo.face_area(d, fijk);
+            let len_d = if st.hi[f] == NONE {
+                geo.w[d][fijk[d] - 1]
+            } else if st.lo[f] == NONE {
+                geo.w[d][fijk[d]]
+            } else {
+                geo.dc[d][fijk[d]]
+            };
+            let mut gd = [0.0; 6];
+            for (slot, link) in st.links[f].iter().enumerate() {
+                let a = slot / 2;
+                let high = slot % 2 == 1;
+                gd[slot] = match *link {
+                    Link::Nothing => 0.0,
+                    Link::Face(_) if a == d => {
+                        let c = if high { st.hi[f] } else { st.lo[f] };
+                        area_d / geo.w[d][g.cell_ijk(c)[d]]
+                    }
+                    Link::Face(_) => {
+                        let t = crate::grid::third(d, a);
+                        len_d * geo.w[t][fijk[t]]
+                            / geo.dc[a][if high { fijk[a] + 1 } else { fijk[a] }]
+                    }
+                    Link::Dirichlet(_) => {
+                        let t = crate::grid::third(d, a);
+                        len_d * geo.w[t][fijk[t]] / (0.5 * geo.w[a][fijk[a]])
+                    }
+                };
+            }
+            st.area.push(area_d);
+            st.len.push(len_d);
+            st.gdiff.push(gd);
+        }
+    }
+
+    /// Cell on the low (`high = false`) or high side of face `fijk` of
+    /// component `d`, wrapping on a periodic axis; `None` outside the box.
+    fn shift_face_cell(&self, d: usize, fijk: [usize; 3], high: bool) -> Option<usize> {
+        let n = self.grid.cells[d];
+        let pos = fijk[d];
+        let mut q = fijk;
+        if high {
+            if pos < n {
+                return Some(self.grid.cell_index(q));
+            }
+            if self.periodic[d] {
+                q[d] = 0;
+                return Some(self.grid.cell_index(q));
+            }
+            None
+        } else {
+            if pos > 0 {
+                q[d] = pos - 1;
+                return Some(self.grid.cell_index(q));
+            }
+            if self.periodic[d] {
+                q[d] = n - 1;
+                return Some(self.grid.cell_index(q));
+            }
+            None
+        }
     }
 
     fn face_links(&self, d: usize, f: usize, fijk: [usize; 3]) -> [Link; 6] {
@@ -215,7 +360,7 @@ impl Topology {
             } else {
                 let side = 2 * a + (s > 0) as usize;
                 return match self.sides[side] {
-                    SideKind::Wall | SideKind::Inlet => Link::Dirichlet0,
+                    SideKind::Wall | SideKind::Inlet => Link::Dirichlet(side),
                     _ => Link::Nothing,
                 };
             };
@@ -223,87 +368,24 @@ impl Topology {
             q[a] = m as usize;
             let n = g.face_index(d, q);
             if n == f {
-                Link::Nothing
-            } else {
-                Link::Face(n)
+                return Link::Nothing;
             }
+            if a != d && self.masked {
+                // The neighbour face lies between two blocked cells: the wall
+                // runs along the edge half a cell away.
+                let st_lo = self.shift_face_cell(d, q, false);
+                let st_hi = self.shift_face_cell(d, q, true);
+                let lo_b = st_lo.map(|c| !self.active[c]).unwrap_or(true);
+                let hi_b = st_hi.map(|c| !self.active[c]).unwrap_or(true);
+                if lo_b && hi_b {
+                    return Link::Dirichlet(MASK_SIDE);
+                }
+            }
+            Link::Face(n)
         })
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn topo(cells: [usize; 3], sides: [SideKind; 6]) -> Topology {
-        Topology::new(
-            &Grid {
-                origin: [0.0; 3],
-                spacing: [1.0; 3],
-                cells,
-            },
-            sides,
-        )
-    }
-
-    #[test]
-    fn roles_on_walls_outlet_and_periodic() {
-        use SideKind::*;
-        let t = topo([3, 2, 4], [Periodic, Periodic, Wall, Slip, Inlet, Outlet]);
-        let g = &t.grid;
-        // x faces: low periodic face is a master, high face a copy of it.
-        let f0 = g.face_index(0, [0, 1, 2]);
-        let f3 = g.face_index(0, [3, 1, 2]);
-        assert_eq!(t.comps[0].role[f0], Role::Interior);
-        assert_eq!(t.comps[0].role[f3], Role::Copy(f0));
-        assert_eq!(t.comps[0].lo[f0], g.cell_index([2, 1, 2]));
-        // z faces: inlet fixed, outlet unknown.
-        assert_eq!(t.comps[2].role[g.face_index(2, [1, 1, 0])], Role::Fixed(4));
-        assert_eq!(t.comps[2].role[g.face_index(2, [1, 1, 4])], Role::Outlet(5));
-        assert!(t.has_dirichlet);
-        // number of unknowns: x: 3*2*4 masters+interior, y: 3*1*4, z: 3*2*4 (3 interior + outlet).
-        assert_eq!(t.comps[0].unknowns.len(), 24);
-        assert_eq!(t.comps[1].unknowns.len(), 12);
-        assert_eq!(t.comps[2].unknowns.len(), 24);
-    }
-
-    #[test]
-    fn links_wrap_and_stop_at_boundaries() {
-        use SideKind::*;
-        let t = topo([3, 2, 4], [Periodic, Periodic, Wall, Slip, Inlet, Outlet]);
-        let g = &t.grid;
-        let f0 = g.face_index(0, [0, 0, 0]);
-        let l = t.comps[0].links[f0];
-        // −x of the periodic master wraps to face 2 (never to the copy at 3).
-        assert_eq!(l[0], Link::Face(g.face_index(0, [2, 0, 0])));
-        assert_eq!(l[1], Link::Face(g.face_index(0, [1, 0, 0])));
-        assert_eq!(l[2], Link::Dirichlet0); // wall at ymin
-        assert_eq!(l[3], Link::Face(g.face_index(0, [0, 1, 0])));
-        assert_eq!(l[4], Link::Dirichlet0); // inlet: tangential velocity 0
-        let top = g.face_index(0, [0, 1, 3]);
-        assert_eq!(t.comps[0].links[top][3], Link::Nothing); // slip
-        assert_eq!(t.comps[0].links[top][5], Link::Nothing); // outlet
-        let out = g.face_index(2, [0, 0, 4]);
-        assert_eq!(t.comps[2].links[out][5], Link::Nothing);
-        assert_eq!(
-            t.comps[2].links[out][4],
-            Link::Face(g.face_index(2, [0, 0, 3]))
-        );
-    }
-
-    #[test]
-    fn single_cell_periodic_axis_has_no_self_links() {
-        use SideKind::*;
-        let t = topo(
-            [1, 4, 1],
-            [Periodic, Periodic, Wall, Wall, Periodic, Periodic],
-        );
-        let f = t.grid.face_index(0, [0, 2, 0]);
-        let l = t.comps[0].links[f];
-        assert_eq!(l[0], Link::Nothing);
-        assert_eq!(l[1], Link::Nothing);
-        assert_eq!(l[4], Link::Nothing);
-        assert!(t.cell_nb[0][0] == NONE && t.cell_nb[0][1] == NONE);
-        assert!(!t.has_dirichlet);
-    }
-}
+#[path = "topology_tests.rs"]
+mod tests;

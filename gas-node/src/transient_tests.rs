@@ -20,6 +20,7 @@ fn periodic_box(cells: [usize; 3], h: f64, rho: f64, mu: f64, dt: f64) -> GasPar
         pressure_tolerance: 1e-12,
         pressure_max_iter: 500,
         momentum_tolerance: 1e-13,
+        options: crate::GasOptions::default(),
     }
 }
 
@@ -135,6 +136,7 @@ fn voidage_contraction_obeys_bernoulli() {
         },
         boundaries: [
             Boundary::VelocityInlet {
+                profile: crate::InletProfile::Uniform,
                 normal_superficial: crate::Schedule::Constant(u_sup),
             },
             Boundary::PressureOutlet { p: 0.0 },
@@ -147,6 +149,7 @@ fn voidage_contraction_obeys_bernoulli() {
         pressure_tolerance: 1e-12,
         pressure_max_iter: 500,
         momentum_tolerance: 1e-12,
+        options: crate::GasOptions::default(),
     };
     let mut s = GasSolver::new(params).unwrap();
     let mut p = Particles::uniform(nx, 1.0, 0.0);

@@ -31,6 +31,7 @@ fn poiseuille_error(ny: usize, algorithm: Algorithm) -> f64 {
         pressure_tolerance: 1e-12,
         pressure_max_iter: 1000,
         momentum_tolerance: 1e-12,
+        options: crate::GasOptions::default(),
     };
     let mut s = GasSolver::new(params).unwrap();
     let n = s.grid().n_cells();

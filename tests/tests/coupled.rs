@@ -61,10 +61,13 @@ fn two_coupled_runs_at_once_match_each_run_alone() {
     assert_eq!(rc.code(), 0, "{}", rc.stderr);
     let ids: Vec<String> = outs.iter().map(|o| read_json(&o.join("run.json"))["run_id"].as_str().unwrap().to_string()).collect();
     assert_ne!(ids[0], ids[1], "concurrent runs must have their own iceoryx2 prefix");
-    // The physics columns are bit-identical; only the timing columns differ.
+    // The physics columns are bit-identical; the wall-clock columns
+    // (`*compute_s`, `*_seconds`) differ run to run.
     let physics = |o: &Path| -> Vec<String> {
         let t = std::fs::read_to_string(o.join("series.csv")).unwrap();
-        t.lines().map(|l| l.split(',').take(l.split(',').count() - 2).collect::<Vec<_>>().join(",")).collect()
+        let header: Vec<&str> = t.lines().next().unwrap().split(',').collect();
+        let keep: Vec<bool> = header.iter().map(|h| !(h.ends_with("compute_s") || h.ends_with("_seconds"))).collect();
+        t.lines().map(|l| l.split(',').zip(&keep).filter(|(_, k)| **k).map(|(v, _)| v).collect::<Vec<_>>().join(",")).collect()
     };
     assert_eq!(physics(&outs[0]), physics(&outs[2]));
     assert_eq!(physics(&outs[1]), physics(&outs[2]));

@@ -12,7 +12,10 @@ pub struct Case {
     /// Present exactly when a gas node takes part.
     pub coupling: Option<Coupling>,
     pub gas: Option<Gas>,
+    /// The DEM section. A gas-only case (no `[dem]`) carries a placeholder
+    /// here and `has_dem == false`.
     pub dem: Dem,
+    pub has_dem: bool,
     pub verification: Option<Verification>,
     pub monitors: Monitors,
 }
@@ -36,6 +39,9 @@ pub struct Run {
     pub gravity: [f64; 3],
     /// Snapshot every this many coupling steps; 0 writes only the final state.
     pub snapshot_every: u64,
+    /// Checkpoint every this many coupling steps (0: none); `coupler run
+    /// --checkpoint-every` overrides it.
+    pub checkpoint_every: u64,
     /// Seconds one node may take for one coupling step before it counts as hung.
     pub step_timeout: f64,
 }
@@ -52,6 +58,10 @@ pub struct Grid {
     pub origin: [f64; 3],
     pub spacing: [f64; 3],
     pub cells: [usize; 3],
+    /// Geometric width ratio per axis (1 = uniform) and whether it grows
+    /// from both ends; only gas-only cases may stretch.
+    pub stretch: [f64; 3],
+    pub stretch_symmetric: [bool; 3],
 }
 
 impl Grid {
@@ -65,6 +75,26 @@ impl Grid {
         let e = std::array::from_fn::<f64, 3, _>(|a| self.spacing[a] * self.cells[a] as f64);
         e.iter().product::<f64>() / e[axis]
     }
+    /// Cell widths per axis (the uniform spacing, or the geometric
+    /// stretching of a gas-only case), summing to cells × spacing.
+    pub fn widths(&self) -> [Vec<f64>; 3] {
+        std::array::from_fn(|a| {
+            let (n, len, r) = (self.cells[a], self.spacing[a] * self.cells[a] as f64, self.stretch[a]);
+            if (r - 1.0).abs() < 1e-15 {
+                return vec![self.spacing[a]; n];
+            }
+            let raw: Vec<f64> = (0..n)
+                .map(|i| r.powi(if self.stretch_symmetric[a] { i.min(n - 1 - i) } else { i } as i32))
+                .collect();
+            let s: f64 = raw.iter().sum();
+            raw.iter().map(|x| x * len / s).collect()
+        })
+    }
+
+    pub fn is_stretched(&self) -> bool {
+        self.stretch.iter().any(|r| (r - 1.0).abs() >= 1e-15)
+    }
+
     pub fn to_spec(&self) -> crate::protocol::GridSpec {
         crate::protocol::GridSpec {
             origin: self.origin,
@@ -78,6 +108,8 @@ impl Grid {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Coupling {
     pub drag: DragLaw,
+    /// Whether the case named the drag law (a gas-only case may omit it).
+    pub drag_given: bool,
     pub grid: Grid,
 }
 
@@ -89,6 +121,76 @@ pub enum GasSolverKind {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Algorithm {
     Piso { correctors: usize },
+    Simplec { max_outer: usize, tolerance: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Convection {
+    Upwind,
+    Linear,
+    VanLeer,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimeScheme {
+    Euler,
+    Bdf2,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PressureSolver {
+    MgCg,
+    IcCg,
+    Mg,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GasModel {
+    A,
+    B,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GasInitial {
+    Rest,
+    Uniform([f64; 3]),
+    /// u = U sin(kx) cos(ky), v = −U cos(kx) sin(ky) with k = 2π / (x extent).
+    TaylorGreen { amplitude: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Blocked {
+    Box { min: [f64; 3], max: [f64; 3] },
+    /// Cells whose centre lies inside (`inside = true`) or outside the circle
+    /// of `radius` about `centre` in the plane normal to `axis`.
+    Cylinder { axis: usize, centre: [f64; 3], radius: f64, inside: bool },
+}
+
+impl Blocked {
+    /// True when the point `x` is blocked by this region.
+    pub fn contains(&self, x: [f64; 3]) -> bool {
+        match *self {
+            Blocked::Box { min, max } => (0..3).all(|a| x[a] >= min[a] && x[a] <= max[a]),
+            Blocked::Cylinder { axis, centre, radius, inside } => {
+                let r2: f64 = (0..3).filter(|&a| a != axis).map(|a| (x[a] - centre[a]).powi(2)).sum();
+                (r2 <= radius * radius) == inside
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum FrozenVoidage {
+    Uniform(f64),
+    File(PathBuf),
+}
+
+/// A packed bed the gas flows through with no DEM: voidage from the case,
+/// exchange coefficient from `coupling.drag` at the gas's own velocity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrozenBed {
+    pub voidage: FrozenVoidage,
+    pub particle_diameter: f64,
 }
 
 /// A superficial velocity as a function of time.
@@ -120,7 +222,14 @@ pub enum Boundary {
     Wall,
     Slip,
     VelocityInlet(Schedule),
+    /// A velocity inlet whose profile is parabolic across walled directions.
+    ParabolicInlet(Schedule),
     PressureOutlet(f64),
+    MovingWall([f64; 3]),
+    /// Rotation about the axis through `point` along unit `axis`, rad/s.
+    RotatingWall { point: [f64; 3], axis: [f64; 3], omega: f64 },
+    Outflow,
+    Periodic,
 }
 
 /// Face order used everywhere: xmin, xmax, ymin, ymax, zmin, zmax.
@@ -136,6 +245,14 @@ pub struct Gas {
     pub pressure_tolerance: f64,
     pub pressure_max_iter: usize,
     pub momentum_tolerance: f64,
+    pub convection: Convection,
+    pub time_scheme: TimeScheme,
+    pub pressure_solver: PressureSolver,
+    pub model: GasModel,
+    pub body_force: [f64; 3],
+    pub initial: GasInitial,
+    pub blocked: Vec<Blocked>,
+    pub frozen_bed: Option<FrozenBed>,
     pub boundaries: [Boundary; 6],
 }
 
@@ -143,7 +260,7 @@ impl Gas {
     /// The inlet face index and schedule, if the case has one.
     pub fn inlet(&self) -> Option<(usize, &Schedule)> {
         self.boundaries.iter().enumerate().find_map(|(i, b)| match b {
-            Boundary::VelocityInlet(s) => Some((i, s)),
+            Boundary::VelocityInlet(s) | Boundary::ParabolicInlet(s) => Some((i, s)),
             _ => None,
         })
     }
@@ -172,10 +289,29 @@ pub struct WallMaterial {
     pub poisson: f64,
 }
 
+/// Normal force law of a contact pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactModel {
+    HertzMindlin,
+    LinearSpringDashpot { stiffness: f64, tangential_stiffness_ratio: f64 },
+    HertzMindlinJkr { surface_energy: f64 },
+}
+
+/// Rolling resistance of a contact pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rolling {
+    None,
+    ConstantTorque,
+    ElasticPlastic { damping: f64 },
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pair {
+    pub model: ContactModel,
     pub restitution: f64,
     pub friction: f64,
+    pub rolling: Rolling,
+    pub rolling_friction: f64,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -189,6 +325,30 @@ pub struct Plane {
 pub enum Insert {
     BoxLattice { min: [f64; 3], max: [f64; 3], count: usize, seed: u64 },
     Single { position: [f64; 3], velocity: [f64; 3] },
+    /// A particle state file (resolved path) and its number of rows.
+    Csv { path: PathBuf, count: usize },
+    /// Random sequential fill of a region, without overlaps.
+    RandomFill { region: FillRegion, target: FillCount, sizes: Sizes, seed: u64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FillRegion {
+    Box { min: [f64; 3], max: [f64; 3] },
+    /// Upright (z) cylinder.
+    Cylinder { centre: [f64; 3], radius: f64, z_range: [f64; 2] },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FillCount {
+    Count(usize),
+    Fraction(f64),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sizes {
+    Fixed,
+    UniformByNumber { r_min: f64, r_max: f64 },
+    UniformByMass { r_min: f64, r_max: f64 },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -204,6 +364,25 @@ pub struct Dem {
     pub particle_wall: Pair,
     pub walls: Vec<Plane>,
     pub insert: Vec<Insert>,
+    /// The time-step check: dt ≤ this × Rayleigh step (Hertz laws).
+    pub max_rayleigh_fraction: f64,
+    /// The time-step check: at least this many steps per contact duration.
+    pub min_steps_per_contact: f64,
+    /// Impact speed of the Hertz contact time, m/s.
+    pub impact_speed: f64,
+    pub meshes: Vec<Mesh>,
+}
+
+/// A triangle-mesh wall: its STL file and rigid motion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    pub path: PathBuf,
+    pub scale: f64,
+    pub velocity: [f64; 3],
+    pub axis_point: [f64; 3],
+    /// Unit axis (normalised by validation).
+    pub axis: [f64; 3],
+    pub rpm: f64,
 }
 
 impl Dem {
@@ -213,6 +392,10 @@ impl Dem {
             .map(|i| match i {
                 Insert::BoxLattice { count, .. } => *count,
                 Insert::Single { .. } => 1,
+                Insert::Csv { count, .. } => *count,
+                Insert::RandomFill { target: FillCount::Count(c), .. } => *c,
+                // known once filled; the case reports the requested count only
+                Insert::RandomFill { target: FillCount::Fraction(_), .. } => 0,
             })
             .sum()
     }
@@ -223,6 +406,22 @@ pub enum VerificationKind {
     SettlingSphere,
     ErgunBed,
     FluidizedBed,
+    /// Gas only: lid-driven cavity centrelines against Ghia et al. (1982).
+    Cavity,
+    /// Gas only: steady channel flow between walls driven by a body force
+    /// against the closed-form profile.
+    Channel,
+    /// Gas only: Taylor–Green vortex kinetic-energy decay.
+    TaylorGreen,
+    /// Gas only: frozen packed bed pressure drop against Ergun.
+    FrozenBed,
+}
+
+impl VerificationKind {
+    /// True for the kinds that run the gas node alone.
+    pub fn gas_only(self) -> bool {
+        matches!(self, VerificationKind::Cavity | VerificationKind::Channel | VerificationKind::TaylorGreen | VerificationKind::FrozenBed)
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -233,4 +432,5 @@ pub struct Verification {
     pub check_times: Vec<f64>,
     pub average_window: f64,
     pub plateau_fraction: f64,
+    pub sample_times: Vec<f64>,
 }

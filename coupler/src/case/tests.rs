@@ -128,3 +128,59 @@ fn schedule_values() {
     assert_eq!(s.value(0.5), 5.0);
     assert_eq!(s.value(1.0), 7.0);
 }
+
+/// GOOD without its `[dem]` section (and its tables): a gas-only case.
+fn gas_only(extra: &str) -> String {
+    let cut = GOOD.find("[dem]").unwrap();
+    format!("{}{extra}", &GOOD[..cut])
+}
+
+#[test]
+fn gas_only_case_parses_without_dem() {
+    let c = parse_str(&gas_only("")).unwrap();
+    assert!(!c.has_dem && c.gas.is_some());
+}
+
+#[test]
+fn unpaired_periodic_face_is_refused() {
+    let text = gas_only("").replace("xmin = { type = \"wall\" }", "xmin = { type = \"periodic\" }");
+    let m = message(&text);
+    assert!(m.contains("gas.boundaries.xmax.type") && m.contains("periodic faces come in pairs"), "{m}");
+}
+
+#[test]
+fn stretching_with_particles_is_refused() {
+    let text = GOOD.replace("cells = [3, 3, 5]", "cells = [3, 3, 5]\nstretch = [1.0, 1.0, 1.1]");
+    let m = message(&text);
+    assert!(m.contains("coupling.grid.stretch") && m.contains("uniform coupling grid"), "{m}");
+}
+
+#[test]
+fn gas_choices_list_the_allowed_values() {
+    let m = message(&gas_only("").replace("viscosity = 1.5e-3", "viscosity = 1.5e-3\nconvection = \"quick\""));
+    assert!(m.contains("gas.convection") && m.contains("van-leer"), "{m}");
+    let m = message(&gas_only("").replace("viscosity = 1.5e-3", "viscosity = 1.5e-3\npressure_solver = \"amg\""));
+    assert!(m.contains("gas.pressure_solver") && m.contains("mg-cg"), "{m}");
+}
+
+#[test]
+fn frozen_bed_needs_a_drag_law_and_a_valid_voidage_file() {
+    let no_drag = gas_only("").replace("drag = \"gidaspow\"\n", "").replace("viscosity = 1.5e-3", "viscosity = 1.5e-3\nfrozen_bed = { voidage = 0.4, particle_diameter = 1e-3 }");
+    let m = message(&no_drag);
+    assert!(m.contains("coupling.drag"), "{m}");
+    let dir = std::env::temp_dir().join(format!("augur-voidage-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("eps.txt");
+    std::fs::write(&f, "0.4 0.5\n# comment\n1.3\n").unwrap();
+    let text = gas_only("").replace("viscosity = 1.5e-3", &format!("viscosity = 1.5e-3\nfrozen_bed = {{ voidage_file = {:?}, particle_diameter = 1e-3 }}", f.display().to_string()));
+    let m = message(&text);
+    assert!(m.contains("gas.frozen_bed.voidage_file") && m.contains("(0, 1]"), "{m}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn gas_only_verification_kind_needs_no_dem() {
+    let m = message(&format!("{}\n[verification]\nkind = \"cavity\"\n", GOOD));
+    assert!(m.contains("verification.kind"), "{m}");
+    assert!(parse_str(&gas_only("\n[verification]\nkind = \"cavity\"\n")).is_ok());
+}

@@ -4,6 +4,8 @@
 use super::error::Errors;
 use super::model::*;
 use super::raw::*;
+use super::validate_gas::*;
+pub use super::validate_gas::read_voidage_file;
 use std::path::Path;
 
 /// Relative slack allowed when checking that one step divides another.
@@ -14,9 +16,10 @@ pub fn validate(raw: RawCase, path: &Path) -> Result<Case, Vec<super::KeyError>>
     let meta = raw.case.unwrap_or_default();
     let name = e.req(&meta.name, "case.name", "a short case name, e.g. \"ergun-bed\"", String::new());
     let run = run(raw.run, &mut e);
-    let gas = raw.gas.map(|g| gas(g, &mut e));
+    let case_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let gas = raw.gas.map(|g| gas(g, &case_dir, &mut e));
     let coupling = match (raw.coupling, &gas) {
-        (Some(c), Some(_)) => Some(coupling(c, &mut e)),
+        (Some(c), Some(_)) => Some(coupling(c, raw.dem.is_some(), &mut e)),
         (None, Some(_)) => {
             e.missing("coupling", "a [coupling] table with `drag` and [coupling.grid] when [gas] is present");
             None
@@ -27,23 +30,57 @@ pub fn validate(raw: RawCase, path: &Path) -> Result<Case, Vec<super::KeyError>>
         }
         (None, None) => None,
     };
+    let has_dem = raw.dem.is_some();
     let dem = match raw.dem {
-        Some(d) => dem(d, &run, &mut e),
+        Some(d) => dem(d, &run, path, &mut e),
         None => {
-            e.missing("dem", "a [dem] section: every case has particles");
-            dem(RawDem::default(), &run, &mut Errors::default())
+            if gas.is_none() {
+                e.missing("dem", "a [dem] section, or a [gas] section for a gas-only case");
+            }
+            // Gas only: a placeholder DEM whose step is the coupling interval.
+            let placeholder = RawDem { dt: Some(run.coupling_interval), ..RawDem::default() };
+            dem(placeholder, &run, path, &mut Errors::default())
         }
     };
     let verification = raw.verification.map(|v| verification(v, &mut e));
-    if let (Some(_), None) = (&verification, &gas) {
-        e.bad("verification", "a table", "remove [verification] or add a [gas] section: every verification kind measures a coupled result");
+    if let Some(v) = &verification {
+        if v.kind.gas_only() && has_dem {
+            e.bad("verification.kind", format!("{:?}", v.kind), "a coupled kind (settling-sphere, ergun-bed, fluidized-bed) when the case has a [dem] section; gas-only kinds need no [dem]");
+        }
+        if !v.kind.gas_only() && (gas.is_none() || !has_dem) {
+            e.bad("verification", "a table", "a [gas] and a [dem] section for this coupled verification kind");
+        }
     }
     if let Some(c) = &coupling {
-        check_grid_inside(&c.grid, &dem, &mut e);
+        if has_dem {
+            check_grid_inside(&c.grid, &dem, &mut e);
+            if c.grid.is_stretched() {
+                e.bad("coupling.grid.stretch", format!("{:?}", c.grid.stretch), "[1, 1, 1] when particles take part: the DEM locates particles on a uniform coupling grid; stretch only gas-only cases");
+            }
+        }
+    }
+    if let Some(c) = &coupling {
+        if c.grid.is_stretched() && run.snapshot_every > 0 {
+            e.bad("run.snapshot_every", run.snapshot_every, "0 on a stretched grid: the VTK writer handles uniform grids only (the final fields are in gas_final.csv)");
+        }
+    }
+    if let (Some(g), false) = (&gas, has_dem) {
+        if g.frozen_bed.is_some() && coupling.as_ref().map(|c| c.drag_given) == Some(false) {
+            e.missing("coupling.drag", "the drag law of the frozen bed: \"schiller-naumann\", \"di-felice\" or \"gidaspow\"");
+        }
+    }
+    if let (Some(g), Some(c)) = (&gas, &coupling) {
+        check_periodic_pairs(&g.boundaries, &mut e);
+        if let Some(FrozenBed { voidage: FrozenVoidage::File(p), .. }) = &g.frozen_bed {
+            check_voidage_file(p, c.grid.n_cells(), &mut e);
+        }
     }
     let monitors = Monitors { bed_window: raw.monitors.and_then(|m| m.bed_window) };
     if let Some([lo, hi]) = monitors.bed_window {
-        let (zmin, zmax) = (dem.domain_min[2], dem.domain_max[2]);
+        let (zmin, zmax) = match (&coupling, has_dem) {
+            (Some(c), false) => (c.grid.origin[2], c.grid.max_corner()[2]),
+            _ => (dem.domain_min[2], dem.domain_max[2]),
+        };
         if !(lo.is_finite() && hi.is_finite() && zmin <= lo && lo < hi && hi <= zmax) {
             e.bad("monitors.bed_window", format!("[{lo}, {hi}]"), &format!("two heights z_lo < z_hi inside the DEM domain [{zmin}, {zmax}] m"));
         }
@@ -57,6 +94,7 @@ pub fn validate(raw: RawCase, path: &Path) -> Result<Case, Vec<super::KeyError>>
             coupling,
             gas,
             dem,
+            has_dem,
             verification,
             monitors,
         })
@@ -88,12 +126,16 @@ fn run(raw: Option<RawRun>, e: &mut Errors) -> Run {
         steps,
         gravity: e.finite3(r.gravity, "run.gravity", Some([0.0, 0.0, -9.81])),
         snapshot_every: r.snapshot_every.unwrap_or(0),
+        checkpoint_every: r.checkpoint_every.unwrap_or(0),
         step_timeout,
     }
 }
 
-fn coupling(c: RawCoupling, e: &mut Errors) -> Coupling {
-    let drag = match e.choice(c.drag.as_deref(), "coupling.drag", &["schiller-naumann", "di-felice", "gidaspow"], None) {
+fn coupling(c: RawCoupling, has_dem: bool, e: &mut Errors) -> Coupling {
+    let drag_given = c.drag.is_some();
+    // A gas-only case needs a drag law only for a frozen bed (checked there).
+    let default = if has_dem { None } else { Some("schiller-naumann") };
+    let drag = match e.choice(c.drag.as_deref(), "coupling.drag", &["schiller-naumann", "di-felice", "gidaspow"], default) {
         "di-felice" => DragLaw::DiFelice,
         "gidaspow" => DragLaw::Gidaspow,
         _ => DragLaw::SchillerNaumann,
@@ -125,85 +167,19 @@ fn coupling(c: RawCoupling, e: &mut Errors) -> Coupling {
             [1; 3]
         }
     };
-    Coupling { drag, grid: Grid { origin, spacing, cells } }
-}
-
-fn gas(g: RawGas, e: &mut Errors) -> Gas {
-    e.choice(g.solver.as_deref(), "gas.solver", &["builtin"], Some("builtin"));
-    e.choice(g.algorithm.as_deref(), "gas.algorithm", &["piso"], Some("piso"));
-    let n = g.piso_correctors.unwrap_or(2);
-    if !(1..=10).contains(&n) {
-        e.bad("gas.piso_correctors", n, "a whole number in 1..=10");
-    }
-    let algorithm = Algorithm::Piso { correctors: n.clamp(1, 10) as usize };
-    let max_iter = g.pressure_max_iter.unwrap_or(2000);
-    if max_iter < 1 {
-        e.bad("gas.pressure_max_iter", max_iter, "a whole number ≥ 1");
-    }
-    let b = g.boundaries.unwrap_or_else(|| {
-        e.missing("gas.boundaries", "a [gas.boundaries] table with xmin, xmax, ymin, ymax, zmin, zmax");
-        RawBoundaries::default()
-    });
-    let faces = [b.xmin, b.xmax, b.ymin, b.ymax, b.zmin, b.zmax];
-    let boundaries: [Boundary; 6] = std::array::from_fn(|i| boundary(faces[i].as_ref(), FACE_NAMES[i], e));
-    Gas {
-        solver: GasSolverKind::Builtin,
-        density: e.positive(g.density, "gas.density", "kg/m³"),
-        viscosity: e.positive(g.viscosity, "gas.viscosity", "Pa s (dynamic viscosity)"),
-        algorithm,
-        pressure_tolerance: e.in_range(g.pressure_tolerance, "gas.pressure_tolerance", 1e-15, 1e-2, Some(1e-8)),
-        pressure_max_iter: max_iter.max(1) as usize,
-        momentum_tolerance: e.in_range(g.momentum_tolerance, "gas.momentum_tolerance", 1e-15, 1e-2, Some(1e-8)),
-        boundaries,
-    }
-}
-
-fn boundary(b: Option<&RawBoundary>, face: &str, e: &mut Errors) -> Boundary {
-    let key = format!("gas.boundaries.{face}");
-    let Some(b) = b else {
-        e.missing(&key, "a boundary such as { type = \"wall\" }");
-        return Boundary::Wall;
-    };
-    let kinds = ["wall", "slip", "velocity-inlet", "pressure-outlet"];
-    match e.choice(b.kind.as_deref(), &format!("{key}.type"), &kinds, None) {
-        "slip" => Boundary::Slip,
-        "velocity-inlet" => Boundary::VelocityInlet(schedule(b, &key, e)),
-        "pressure-outlet" => Boundary::PressureOutlet(finite(b.pressure, &format!("{key}.pressure"), Some(0.0), e)),
-        _ => Boundary::Wall,
-    }
-}
-
-fn schedule(b: &RawBoundary, key: &str, e: &mut Errors) -> Schedule {
-    let given = [b.superficial_velocity.is_some(), b.ramp.is_some(), b.steps.is_some()];
-    if given.iter().filter(|g| **g).count() != 1 {
-        e.bad(key, "a velocity inlet", "exactly one of superficial_velocity, ramp = {from, to, t_start, t_end} or steps = {times, values}");
-        return Schedule::Constant(0.0);
-    }
-    if let Some(v) = b.superficial_velocity {
-        return Schedule::Constant(finite(Some(v), &format!("{key}.superficial_velocity"), None, e));
-    }
-    if let Some(r) = &b.ramp {
-        let k = |s: &str| format!("{key}.ramp.{s}");
-        let from = e.req(&r.from, &k("from"), "m/s", 0.0);
-        let to = e.req(&r.to, &k("to"), "m/s", 0.0);
-        let t_start = e.req(&r.t_start, &k("t_start"), "s", 0.0);
-        let t_end = e.req(&r.t_end, &k("t_end"), "s, after t_start", 1.0);
-        if !(t_end > t_start) {
-            e.bad(&k("t_end"), t_end, &format!("a time after t_start = {t_start}"));
+    let stretch = match g.stretch {
+        Some(r) if r.iter().all(|x| x.is_finite() && (0.5..=2.0).contains(x)) => r,
+        Some(r) => {
+            e.bad("coupling.grid.stretch", format!("{r:?}"), "three width ratios in 0.5..=2 (1 = uniform)");
+            [1.0; 3]
         }
-        return Schedule::Ramp { from, to, t_start, t_end };
-    }
-    let s = b.steps.as_ref().unwrap();
-    let times = e.req(&s.times, &format!("{key}.steps.times"), "a list of increasing times, s", vec![0.0]);
-    let values = e.req(&s.values, &format!("{key}.steps.values"), "a list of velocities, m/s", vec![0.0]);
-    if times.is_empty() || times.len() != values.len() || times.windows(2).any(|w| w[1] <= w[0]) {
-        e.bad(&format!("{key}.steps"), format!("{} times, {} values", times.len(), values.len()), "as many values as times, times strictly increasing, at least one");
-        return Schedule::Constant(0.0);
-    }
-    Schedule::Steps { times, values }
+        None => [1.0; 3],
+    };
+    let stretch_symmetric = g.stretch_symmetric.unwrap_or([false; 3]);
+    Coupling { drag, drag_given, grid: Grid { origin, spacing, cells, stretch, stretch_symmetric } }
 }
 
-fn dem(d: RawDem, run: &Run, e: &mut Errors) -> Dem {
+fn dem(d: RawDem, run: &Run, case_path: &Path, e: &mut Errors) -> Dem {
     let dt = e.positive(d.dt, "dem.dt", "s");
     let ratio = run.coupling_interval / dt;
     let substeps = ratio.round().max(1.0) as u64;
@@ -227,35 +203,136 @@ fn dem(d: RawDem, run: &Run, e: &mut Errors) -> Dem {
         e.missing("dem.particle", "a [dem.particle] table with radius, density, young, poisson");
         RawParticle::default()
     });
+    let poisson = e.in_range(p.poisson, "dem.particle.poisson", 0.0, 0.499, None);
     let particle = ParticleMaterial {
         radius: e.positive(p.radius, "dem.particle.radius", "m"),
         density: e.positive(p.density, "dem.particle.density", "kg/m³"),
-        young: e.positive(p.young, "dem.particle.young", "Pa"),
-        poisson: e.in_range(p.poisson, "dem.particle.poisson", 0.0, 0.499, None),
+        young: young_or_shear(p.young, p.shear, poisson, "dem.particle", None, e),
+        poisson,
     };
     let w = d.wall.unwrap_or_default();
+    let wall_poisson = e.in_range(w.poisson, "dem.wall.poisson", 0.0, 0.499, Some(particle.poisson));
     let wall = WallMaterial {
-        young: e.positive(w.young.or(Some(particle.young)), "dem.wall.young", "Pa"),
-        poisson: e.in_range(w.poisson, "dem.wall.poisson", 0.0, 0.499, Some(particle.poisson)),
+        young: young_or_shear(w.young, w.shear, wall_poisson, "dem.wall", Some(particle.young), e),
+        poisson: wall_poisson,
     };
     let pair = |r: Option<RawPair>, name: &str, e: &mut Errors| {
         let r = r.unwrap_or_else(|| {
             e.missing(&format!("dem.{name}"), "a table with restitution and friction");
             RawPair::default()
         });
-        Pair {
-            restitution: e.in_range(r.restitution, &format!("dem.{name}.restitution"), 0.01, 1.0, None),
-            friction: e.in_range(r.friction, &format!("dem.{name}.friction"), 0.0, 10.0, None),
-        }
+        pair(r, &format!("dem.{name}"), e)
     };
     let particle_particle = pair(d.particle_particle, "particle_particle", e);
     let particle_wall = pair(d.particle_wall, "particle_wall", e);
     let walls = d.walls.unwrap_or_default().iter().enumerate().map(|(i, w)| plane(w, i, e)).collect();
-    let insert: Vec<Insert> = d.insert.unwrap_or_default().iter().enumerate().map(|(i, r)| insert(r, i, domain_min, domain_max, e)).collect();
+    let case_dir = case_path.parent().unwrap_or(Path::new("."));
+    let insert: Vec<Insert> = d.insert.unwrap_or_default().iter().enumerate().map(|(i, r)| insert(r, i, domain_min, domain_max, case_dir, e)).collect();
     if insert.is_empty() {
         e.missing("dem.insert", "at least one [[dem.insert]] entry (kind = \"box-lattice\" or \"single\")");
     }
-    Dem { dt, substeps, domain_min, domain_max, particle, wall, particle_particle, particle_wall, walls, insert }
+    let max_rayleigh_fraction = e.in_range(d.max_rayleigh_fraction, "dem.max_rayleigh_fraction", 1e-6, 1e3, Some(0.4));
+    let min_steps_per_contact = e.in_range(d.min_steps_per_contact, "dem.min_steps_per_contact", 0.0, 1e6, Some(5.0));
+    let impact_speed = match d.impact_speed {
+        Some(_) => e.positive(d.impact_speed, "dem.impact_speed", "m/s"),
+        None => default_impact_speed(run, domain_min, domain_max, &insert),
+    };
+    let meshes = d.meshes.unwrap_or_default().iter().enumerate().map(|(i, m)| mesh(m, i, case_dir, e)).collect();
+    let dem = Dem { dt, substeps, domain_min, domain_max, particle, wall, particle_particle, particle_wall, walls, insert, max_rayleigh_fraction, min_steps_per_contact, impact_speed, meshes };
+    if d.dt.is_some() {
+        super::dem_step::check(&dem, e);
+    }
+    dem
+}
+
+/// One `[[dem.meshes]]` entry: the file must exist (dem-node parses it).
+fn mesh(m: &RawMesh, i: usize, case_dir: &Path, e: &mut Errors) -> Mesh {
+    let key = |s: &str| format!("dem.meshes[{i}].{s}");
+    let file = e.req(&m.file, &key("file"), "an STL file (ASCII or binary), relative to the case file", String::new());
+    let path = case_dir.join(&file);
+    if m.file.is_some() && !path.is_file() {
+        e.bad(&key("file"), format!("{file:?} ({})", path.display()), "an existing STL file");
+    }
+    let axis = e.finite3(m.axis, &key("axis"), Some([0.0, 0.0, 1.0]));
+    let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+    if !(len > 0.0) {
+        e.bad(&key("axis"), format!("{axis:?}"), "a non-zero direction");
+    }
+    Mesh {
+        path,
+        scale: e.in_range(m.scale, &key("scale"), 1e-9, 1e9, Some(1.0)),
+        velocity: e.finite3(m.velocity, &key("velocity"), Some([0.0; 3])),
+        axis_point: e.finite3(m.axis_point, &key("axis_point"), Some([0.0; 3])),
+        axis: if len > 0.0 { axis.map(|c| c / len) } else { [0.0, 0.0, 1.0] },
+        rpm: e.in_range(m.rpm, &key("rpm"), -1e6, 1e6, Some(0.0)),
+    }
+}
+
+/// Young's modulus from `young` or `shear` (E = 2 G (1 + ν)), exactly one
+/// given (or neither, with a `default`).
+fn young_or_shear(young: Option<f64>, shear: Option<f64>, poisson: f64, key: &str, default: Option<f64>, e: &mut Errors) -> f64 {
+    match (young, shear) {
+        (Some(_), Some(_)) => {
+            e.bad(&format!("{key}.shear"), "both young and shear", "one of `young` (Young's modulus, Pa) or `shear` (shear modulus, Pa)");
+            1.0
+        }
+        (None, Some(_)) => 2.0 * e.positive(shear, &format!("{key}.shear"), "Pa") * (1.0 + poisson),
+        (y, None) => e.positive(y.or(default), &format!("{key}.young"), "Pa (or give `shear`)"),
+    }
+}
+
+/// One contact pair table at `key`.
+fn pair(r: RawPair, key: &str, e: &mut Errors) -> Pair {
+    let k = |s: &str| format!("{key}.{s}");
+    let models = ["hertz-mindlin", "linear-spring-dashpot", "hertz-mindlin-jkr"];
+    let model = match e.choice(r.model.as_deref(), &k("model"), &models, Some("hertz-mindlin")) {
+        "linear-spring-dashpot" => ContactModel::LinearSpringDashpot {
+            stiffness: e.positive(r.stiffness, &k("stiffness"), "N/m (normal spring)"),
+            tangential_stiffness_ratio: e.in_range(r.tangential_stiffness_ratio, &k("tangential_stiffness_ratio"), 0.0, 10.0, Some(2.0 / 7.0)),
+        },
+        "hertz-mindlin-jkr" => ContactModel::HertzMindlinJkr { surface_energy: e.in_range(r.surface_energy, &k("surface_energy"), 0.0, 1e6, None) },
+        _ => ContactModel::HertzMindlin,
+    };
+    let lsd = matches!(model, ContactModel::LinearSpringDashpot { .. });
+    let jkr = matches!(model, ContactModel::HertzMindlinJkr { .. });
+    for (given, name, owner) in [(r.stiffness.is_some() && !lsd, "stiffness", "linear-spring-dashpot"), (r.tangential_stiffness_ratio.is_some() && !lsd, "tangential_stiffness_ratio", "linear-spring-dashpot"), (r.surface_energy.is_some() && !jkr, "surface_energy", "hertz-mindlin-jkr")] {
+        if given {
+            e.bad(&k(name), "a value", &format!("remove it or set model = \"{owner}\" (it belongs to that model only)"));
+        }
+    }
+    let rolling = match e.choice(r.rolling.as_deref(), &k("rolling"), &["none", "constant-torque", "elastic-plastic"], Some("none")) {
+        "constant-torque" => Rolling::ConstantTorque,
+        "elastic-plastic" => Rolling::ElasticPlastic { damping: e.in_range(r.rolling_damping, &k("rolling_damping"), 0.0, 10.0, Some(0.3)) },
+        _ => Rolling::None,
+    };
+    let rolling_friction = e.in_range(r.rolling_friction, &k("rolling_friction"), 0.0, 10.0, Some(0.0));
+    if rolling != Rolling::None && r.rolling_friction.is_none() {
+        e.missing(&k("rolling_friction"), "the rolling friction coefficient μ_r (the rolling model needs it)");
+    }
+    Pair {
+        model,
+        restitution: e.in_range(r.restitution, &k("restitution"), 0.01, 1.0, None),
+        friction: e.in_range(r.friction, &k("friction"), 0.0, 10.0, None),
+        rolling,
+        rolling_friction,
+    }
+}
+
+/// Impact speed for the contact-time check when the case gives none: the
+/// free-fall speed across the domain's height along gravity plus the fastest
+/// inserted particle (a bound, so the check errs on the safe side).
+fn default_impact_speed(run: &Run, lo: [f64; 3], hi: [f64; 3], insert: &[Insert]) -> f64 {
+    let g = run.gravity;
+    let g_abs = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    let span: f64 = if g_abs > 0.0 { (0..3).map(|a| (hi[a] - lo[a]) * g[a].abs() / g_abs).sum() } else { 0.0 };
+    let fastest = insert
+        .iter()
+        .map(|i| match i {
+            Insert::Single { velocity: v, .. } => (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(),
+            Insert::Csv { .. } | Insert::BoxLattice { .. } | Insert::RandomFill { .. } => 0.0,
+        })
+        .fold(0.0, f64::max);
+    ((2.0 * g_abs * span).sqrt() + fastest).max(1e-3)
 }
 
 fn plane(w: &RawPlane, i: usize, e: &mut Errors) -> Plane {
@@ -271,10 +348,72 @@ fn plane(w: &RawPlane, i: usize, e: &mut Errors) -> Plane {
     Plane { point, normal: n.map(|c| c / len) }
 }
 
-fn insert(r: &RawInsert, i: usize, lo: [f64; 3], hi: [f64; 3], e: &mut Errors) -> Insert {
+fn insert(r: &RawInsert, i: usize, lo: [f64; 3], hi: [f64; 3], case_dir: &Path, e: &mut Errors) -> Insert {
     let key = |s: &str| format!("dem.insert[{i}].{s}");
     let inside = |p: [f64; 3]| (0..3).all(|a| p[a] >= lo[a] && p[a] <= hi[a]);
-    match e.choice(r.kind.as_deref(), &key("kind"), &["box-lattice", "single"], None) {
+    match e.choice(r.kind.as_deref(), &key("kind"), &["box-lattice", "single", "csv", "random-fill"], None) {
+        "random-fill" => {
+            let region = match e.choice(r.region.as_deref(), &key("region"), &["box", "cylinder"], Some("box")) {
+                "cylinder" => {
+                    let centre = e.finite3(r.centre, &key("centre"), None);
+                    let radius = e.positive(r.radius, &key("radius"), "m");
+                    let z_range = r.z_range.unwrap_or([lo[2], hi[2]]);
+                    if !(z_range[0] < z_range[1] && z_range[0] >= lo[2] && z_range[1] <= hi[2]) {
+                        e.bad(&key("z_range"), format!("{z_range:?}"), "[z_min, z_max] with z_min < z_max inside the DEM domain");
+                    }
+                    FillRegion::Cylinder { centre, radius, z_range }
+                }
+                _ => {
+                    let min = e.finite3(r.min, &key("min"), None);
+                    let max = e.finite3(r.max, &key("max"), None);
+                    if r.min.is_some() && r.max.is_some() && !(inside(min) && inside(max) && (0..3).all(|a| max[a] > min[a])) {
+                        e.bad(&key("max"), format!("{max:?}"), "a box min < max inside dem.domain_min .. dem.domain_max");
+                    }
+                    FillRegion::Box { min, max }
+                }
+            };
+            let target = match (r.count, r.fraction) {
+                (Some(c), None) if (1..=10_000_000).contains(&c) => FillCount::Count(c as usize),
+                (None, Some(f)) if f > 0.0 && f < 0.5 => FillCount::Fraction(f),
+                _ => {
+                    e.bad(&key("count"), format!("count {:?}, fraction {:?}", r.count, r.fraction), "exactly one of count (1..=10000000) or fraction (0 < f < 0.5: random addition jams near 0.38)");
+                    FillCount::Count(1)
+                }
+            };
+            let range = |e: &mut Errors| {
+                let a = e.positive(r.r_min, &key("r_min"), "m");
+                let b = e.positive(r.r_max, &key("r_max"), "m");
+                if a > b {
+                    e.bad(&key("r_max"), b, &format!("a radius >= r_min = {a}"));
+                }
+                (a, b)
+            };
+            let sizes = match e.choice(r.sizes.as_deref(), &key("sizes"), &["fixed", "uniform-by-number", "uniform-by-mass"], Some("fixed")) {
+                "uniform-by-number" => {
+                    let (r_min, r_max) = range(e);
+                    Sizes::UniformByNumber { r_min, r_max }
+                }
+                "uniform-by-mass" => {
+                    let (r_min, r_max) = range(e);
+                    Sizes::UniformByMass { r_min, r_max }
+                }
+                _ => Sizes::Fixed,
+            };
+            Insert::RandomFill { region, target, sizes, seed: r.seed.unwrap_or(1) as u64 }
+        }
+        "csv" => {
+            let file = e.req(&r.file, &key("file"), "a particle state CSV (id,x,y,z,vx,vy,vz,diameter,density), relative to the case file", String::new());
+            let path = case_dir.join(&file);
+            let count = match std::fs::read_to_string(&path) {
+                Ok(text) => text.lines().skip(1).filter(|l| !l.trim().is_empty()).count(),
+                Err(err) if r.file.is_some() => {
+                    e.bad(&key("file"), format!("{file:?} ({}: {err})", path.display()), "a readable particle state CSV");
+                    0
+                }
+                Err(_) => 0,
+            };
+            Insert::Csv { path, count }
+        }
         "single" => {
             let position = e.finite3(r.position, &key("position"), None);
             if r.position.is_some() && !inside(position) {
@@ -305,9 +444,14 @@ fn insert(r: &RawInsert, i: usize, lo: [f64; 3], hi: [f64; 3], e: &mut Errors) -
 }
 
 fn verification(v: RawVerification, e: &mut Errors) -> Verification {
-    let kind = match e.choice(v.kind.as_deref(), "verification.kind", &["settling-sphere", "ergun-bed", "fluidized-bed"], None) {
+    let kinds = ["settling-sphere", "ergun-bed", "fluidized-bed", "cavity", "channel", "taylor-green", "frozen-bed"];
+    let kind = match e.choice(v.kind.as_deref(), "verification.kind", &kinds, None) {
         "ergun-bed" => VerificationKind::ErgunBed,
         "fluidized-bed" => VerificationKind::FluidizedBed,
+        "cavity" => VerificationKind::Cavity,
+        "channel" => VerificationKind::Channel,
+        "taylor-green" => VerificationKind::TaylorGreen,
+        "frozen-bed" => VerificationKind::FrozenBed,
         _ => VerificationKind::SettlingSphere,
     };
     Verification {
@@ -316,6 +460,7 @@ fn verification(v: RawVerification, e: &mut Errors) -> Verification {
         check_times: v.check_times.unwrap_or_default(),
         average_window: e.in_range(v.average_window, "verification.average_window", 0.0, 1e6, Some(0.0)),
         plateau_fraction: e.in_range(v.plateau_fraction, "verification.plateau_fraction", 0.0, 1.0, Some(0.25)),
+        sample_times: v.sample_times.clone().unwrap_or_default(),
     }
 }
 
@@ -333,7 +478,7 @@ fn check_grid_inside(g: &Grid, d: &Dem, e: &mut Errors) {
     }
 }
 
-fn finite(v: Option<f64>, key: &str, default: Option<f64>, e: &mut Errors) -> f64 {
+pub(super) fn finite(v: Option<f64>, key: &str, default: Option<f64>, e: &mut Errors) -> f64 {
     e.finite3(v.map(|x| [x, 0.0, 0.0]), key, default.map(|d| [d, 0.0, 0.0]))[0]
 }
 

@@ -4,11 +4,16 @@
 //! checks and failure reports. Only this file knows the node's call order.
 
 mod cli;
-pub use cli::{node_main, NodeCli, NodeCmd};
+mod replay;
+pub use cli::{node_main, BuildNode, NodeCli, NodeCmd};
+pub use replay::{replay, ReplayOptions};
 
+use crate::protocol::fields::Direction;
 use crate::protocol::{Command, Failure, Handshake, Report, Role};
 use crate::signals;
+use crate::trace::{self, Entry};
 use crate::transport::{Endpoint, RunConfig, TransportError};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// What a node binary provides. Coarse hooks, called once per coupling step.
@@ -27,6 +32,50 @@ pub trait NodeBehaviour {
     fn snapshot(&mut self, step: u64, time: f64) -> Result<(), String>;
     /// Called after `Finish`: flush and close output.
     fn finish(&mut self) -> Result<(), String>;
+    /// The node's full state after the current step, as bytes (its library's
+    /// `checkpoint` module): enough to continue bit for bit.
+    fn save_checkpoint(&mut self) -> Result<Vec<u8>, String> {
+        Err("this node cannot write checkpoints".into())
+    }
+    /// Replace the state by one saved with [`NodeBehaviour::save_checkpoint`].
+    fn load_checkpoint(&mut self, _state: &[u8]) -> Result<(), String> {
+        Err("this node cannot restart from a checkpoint".into())
+    }
+}
+
+/// The direction of the fields `role` sends.
+pub fn outbound(role: Role) -> Direction {
+    if role == Role::Dem {
+        Direction::DemToGas
+    } else {
+        Direction::GasToDem
+    }
+}
+
+/// The direction of the fields `role` receives.
+pub fn inbound(role: Role) -> Direction {
+    if role == Role::Dem {
+        Direction::GasToDem
+    } else {
+        Direction::DemToGas
+    }
+}
+
+/// The node's own trace (`--record`): its field payloads, in and out.
+struct Recorder {
+    w: Option<trace::Writer>,
+    role: Role,
+}
+
+impl Recorder {
+    fn fields(&mut self, inbound_: bool, step: u64, time: f64, data: &[f64]) -> Result<(), String> {
+        let Some(w) = &mut self.w else { return Ok(()) };
+        let dir = if inbound_ { inbound(self.role) } else { outbound(self.role) };
+        w.write(&Entry::Fields { node: self.role, inbound: inbound_, dir, step, time, data: data.to_vec() }).map_err(|e| e.to_string())
+    }
+    fn flush(&mut self) -> Result<(), String> {
+        self.w.as_mut().map_or(Ok(()), |w| w.flush().map_err(|e| e.to_string()))
+    }
 }
 
 /// Why a node stopped early; the binary maps it to an exit code.
@@ -41,19 +90,26 @@ pub enum NodeError {
 }
 
 /// Run a node until `Finish` or a failure. Failures of the node itself are
-/// reported to the coupler before returning.
-pub fn serve(role: Role, run: &RunConfig, n_cells: Option<usize>, coupled: bool, node: &mut dyn NodeBehaviour) -> Result<(), NodeError> {
+/// reported to the coupler before returning. `case_path` only goes into the
+/// header of the node's trace when the handshake asks it to record.
+pub fn serve(role: Role, run: &RunConfig, case_path: &Path, n_cells: Option<usize>, coupled: bool, node: &mut dyn NodeBehaviour) -> Result<(), NodeError> {
     signals::install();
     let parent = signals::parent_pid();
+    // A node started by hand (`coupler run --external`) is not the coupler's
+    // child; it watches the coupler through the transport instead.
+    let external = std::env::var_os("AUGUR_EXTERNAL").is_some();
+    // The run id starts with the coupler's pid (see `supervisor::new_run_id`).
+    let coupler_pid: i32 = run.run_id.split('x').next().and_then(|p| p.parse().ok()).unwrap_or(parent);
+    let ep = Endpoint::open(run, role, n_cells, coupled)?;
     let mut alive = move |r: Role| -> bool {
         if signals::received().is_some() {
             return false;
         }
         // Only the coupler is watched here; the coupler watches the peer.
-        r != Role::Coupler || signals::parent_pid() == parent
+        r != Role::Coupler || if external { pid_alive(coupler_pid) } else { signals::parent_pid() == parent }
     };
-    let ep = Endpoint::open(run, role, n_cells, coupled)?;
-    ep.wait_connected(Duration::from_secs(30), &mut alive)?;
+    let connect = if external { Duration::from_secs(600) } else { Duration::from_secs(30) };
+    ep.wait_connected(connect, &mut alive)?;
     let forever = Duration::from_secs(24 * 3600);
 
     let hs = match ep.recv_command(Duration::from_secs(60), &mut alive)? {
@@ -63,12 +119,41 @@ pub fn serve(role: Role, run: &RunConfig, n_cells: Option<usize>, coupled: bool,
     if let Err(reason) = node.accept(&hs) {
         return Err(fail(&ep, role, 0, reason));
     }
-    ep.send_report(&Report::Ready { role, monitors: node.monitor_names() })?;
-    if coupled && role == Role::Dem {
-        // The gas node's first step consumes the initial particle fields.
-        ep.send_fields(0, 0.0, &mut |out| node.write_fields(out))?;
+    let start = hs.start_step;
+    if let Some(dir) = &hs.restart {
+        let loaded = crate::checkpoint::read_node(Path::new(dir), role).and_then(|(step, bytes)| {
+            if step != start {
+                return Err(format!("checkpoint {dir} holds step {step}, the coupler restarts from step {start}"));
+            }
+            node.load_checkpoint(&bytes)
+        });
+        if let Err(reason) = loaded {
+            return Err(fail(&ep, role, start, format!("restart: {reason}")));
+        }
     }
-    if hs.snapshot_every > 0 {
+    let mut rec = Recorder { w: None, role };
+    if let Some(dir) = &hs.record {
+        let text = std::fs::read_to_string(case_path).unwrap_or_default();
+        let h = trace::header(role, &run.run_id, &text, case_path, hs.grid.clone());
+        match trace::Writer::create(&trace::file_name(Path::new(dir), role), &h) {
+            Ok(w) => rec.w = Some(w),
+            Err(e) => return Err(fail(&ep, role, start, e.to_string())),
+        }
+    }
+    ep.send_report(&Report::Ready { role, monitors: node.monitor_names(), pid: std::process::id() })?;
+    let mut rec_err: Option<String> = None;
+    if coupled && role == Role::Dem {
+        // The gas node's first step consumes the initial particle fields
+        // (on a restart, those of the checkpoint's step).
+        ep.send_fields(start, start as f64 * hs.dt_fluid, &mut |out| {
+            node.write_fields(out);
+            rec_err = rec.fields(false, start, start as f64 * hs.dt_fluid, out).err();
+        })?;
+    }
+    if let Some(reason) = rec_err.take() {
+        return Err(fail(&ep, role, start, reason));
+    }
+    if hs.snapshot_every > 0 && start == 0 {
         node.snapshot(0, 0.0).map_err(|r| fail(&ep, role, 0, r))?;
     }
     loop {
@@ -86,8 +171,8 @@ pub fn serve(role: Role, run: &RunConfig, n_cells: Option<usize>, coupled: bool,
                     let expect = if role == Role::Gas { step - 1 } else { step };
                     let mut read_err = None;
                     let tr = Instant::now();
-                    ep.recv_fields(expect, Duration::from_secs_f64(60.0), &mut alive, &mut |_, _, data| {
-                        read_err = node.read_fields(data).err();
+                    ep.recv_fields(expect, Duration::from_secs_f64(60.0), &mut alive, &mut |s, t, data| {
+                        read_err = rec.fields(true, s, t, data).err().or_else(|| node.read_fields(data).err());
                     })?;
                     exchange += tr.elapsed();
                     if let Some(reason) = read_err {
@@ -100,8 +185,14 @@ pub fn serve(role: Role, run: &RunConfig, n_cells: Option<usize>, coupled: bool,
                 };
                 if coupled {
                     let ts = Instant::now();
-                    ep.send_fields(step, time, &mut |out| node.write_fields(out))?;
+                    ep.send_fields(step, time, &mut |out| {
+                        node.write_fields(out);
+                        rec_err = rec.fields(false, step, time, out).err();
+                    })?;
                     exchange += ts.elapsed();
+                    if let Some(reason) = rec_err.take() {
+                        return Err(fail(&ep, role, step, reason));
+                    }
                 }
                 let last = step == hs.steps;
                 if (hs.snapshot_every > 0 && step % hs.snapshot_every == 0) || last {
@@ -110,7 +201,22 @@ pub fn serve(role: Role, run: &RunConfig, n_cells: Option<usize>, coupled: bool,
                 let compute_s = (t0.elapsed() - exchange).as_secs_f64();
                 ep.send_report(&Report::StepDone { step, time, compute_s, exchange_s: exchange.as_secs_f64(), monitors })?;
             }
+            Command::Checkpoint { step, dir } => {
+                // The trace up to here is on disk with the checkpoint, so a
+                // replay can start from it.
+                let saved =
+                    rec.flush().and_then(|_| node.save_checkpoint()).and_then(|bytes| crate::checkpoint::write_node(Path::new(&dir), role, step, bytes));
+                if let Err(reason) = saved {
+                    return Err(fail(&ep, role, step, format!("checkpoint: {reason}")));
+                }
+                ep.send_report(&Report::Saved { step })?;
+            }
+            Command::Snapshot { step, time } => {
+                node.snapshot(step, time).map_err(|r| fail(&ep, role, step, r))?;
+                ep.send_report(&Report::Saved { step })?;
+            }
             Command::Finish => {
+                rec.flush().map_err(|r| fail(&ep, role, hs.steps, r))?;
                 node.finish().map_err(|r| fail(&ep, role, hs.steps, r))?;
                 ep.send_report(&Report::Finished)?;
                 return Ok(());
@@ -118,6 +224,12 @@ pub fn serve(role: Role, run: &RunConfig, n_cells: Option<usize>, coupled: bool,
             Command::Handshake(_) => return Err(protocol(role, 0, "a second handshake".into())),
         }
     }
+}
+
+/// Whether process `pid` exists (signal 0 probes without sending).
+fn pid_alive(pid: i32) -> bool {
+    // SAFETY: kill with signal 0 only checks for existence and permission.
+    unsafe { libc::kill(pid, 0) == 0 }
 }
 
 fn fail(ep: &Endpoint, role: Role, step: u64, reason: String) -> NodeError {

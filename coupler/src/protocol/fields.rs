@@ -32,12 +32,7 @@ pub struct GasFields {
 impl DemFields {
     /// All-fluid fields for `n` cells: ε = 1, no particles, no exchange.
     pub fn empty(n: usize) -> Self {
-        Self {
-            voidage: vec![1.0; n],
-            particle_velocity: vec![[0.0; 3]; n],
-            k_sl: vec![0.0; n],
-            explicit_source: vec![[0.0; 3]; n],
-        }
+        Self { voidage: vec![1.0; n], particle_velocity: vec![[0.0; 3]; n], k_sl: vec![0.0; n], explicit_source: vec![[0.0; 3]; n] }
     }
     pub fn n_cells(&self) -> usize {
         self.voidage.len()
@@ -76,11 +71,7 @@ pub fn pack_dem(out: &mut [f64], voidage: &[f64], velocity: impl Fn(usize) -> [f
 impl GasFields {
     /// Quiescent gas for `n` cells with a given uniform pressure gradient.
     pub fn quiescent(n: usize, pressure_gradient: [f64; 3]) -> Self {
-        Self {
-            velocity: vec![[0.0; 3]; n],
-            pressure: vec![0.0; n],
-            pressure_gradient: vec![pressure_gradient; n],
-        }
+        Self { velocity: vec![[0.0; 3]; n], pressure: vec![0.0; n], pressure_gradient: vec![pressure_gradient; n] }
     }
     pub fn n_cells(&self) -> usize {
         self.pressure.len()
@@ -102,15 +93,35 @@ impl GasFields {
     }
 }
 
+/// Which direction a field message goes, for naming a value of it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Direction {
+    DemToGas,
+    GasToDem,
+}
+
+/// The name of value `index` of a packed message over `n` cells: field,
+/// cell and component, e.g. ("particle_velocity", 17, Some(2)). The inverse
+/// of the block order of [`pack_dem`] and [`GasFields::pack`].
+pub fn describe_index(dir: Direction, n: usize, index: usize) -> (&'static str, usize, Option<usize>) {
+    // (name, first value, components)
+    let blocks: &[(&str, usize, usize)] = match dir {
+        Direction::DemToGas => &[("voidage", 0, 1), ("particle_velocity", 1, 3), ("k_sl", 4, 1), ("explicit_source", 5, 3)],
+        Direction::GasToDem => &[("velocity", 0, 3), ("pressure", 3, 1), ("pressure_gradient", 4, 3)],
+    };
+    let n = n.max(1);
+    for &(name, first, comps) in blocks.iter().rev() {
+        if index >= first * n {
+            let k = index - first * n;
+            return (name, k / comps, (comps > 1).then_some(k % comps));
+        }
+    }
+    ("?", index, None)
+}
+
 fn check_len(data: &[f64], per_cell: usize, n: usize, what: &str) -> Result<(), String> {
     if data.len() != per_cell * n {
-        return Err(format!(
-            "{what} message holds {} values, expected {} ({} per cell × {} cells)",
-            data.len(),
-            per_cell * n,
-            per_cell,
-            n
-        ));
+        return Err(format!("{what} message holds {} values, expected {} ({} per cell × {} cells)", data.len(), per_cell * n, per_cell, n));
     }
     Ok(())
 }
@@ -145,6 +156,17 @@ mod tests {
         let mut g = DemFields::default();
         g.unpack_into(&buf, n).unwrap();
         assert_eq!(f, g);
+    }
+
+    #[test]
+    fn every_index_is_named_by_its_field_and_cell() {
+        let n = 5;
+        assert_eq!(describe_index(Direction::DemToGas, n, 3), ("voidage", 3, None));
+        assert_eq!(describe_index(Direction::DemToGas, n, n + 3 * 2 + 1), ("particle_velocity", 2, Some(1)));
+        assert_eq!(describe_index(Direction::DemToGas, n, 4 * n + 4), ("k_sl", 4, None));
+        assert_eq!(describe_index(Direction::DemToGas, n, 8 * n - 1), ("explicit_source", 4, Some(2)));
+        assert_eq!(describe_index(Direction::GasToDem, n, 3 * n), ("pressure", 0, None));
+        assert_eq!(describe_index(Direction::GasToDem, n, 7 * n - 3), ("pressure_gradient", 4, Some(0)));
     }
 
     #[test]

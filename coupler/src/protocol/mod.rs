@@ -15,7 +15,12 @@
 //!    b. coupler → DEM: `Advance{n}`; DEM reads the gas fields of step n, runs
 //!       Δt_fluid/Δt_dem sub-steps with the gas frozen, publishes its fields (step n)
 //!       and reports `StepDone{n}`.
+//!    Between steps the coupler may send [`Command::Checkpoint`] or
+//!    [`Command::Snapshot`] to each node, answered by [`Report::Saved`].
 //! 4. coupler → each node: [`Command::Finish`]; node → coupler: [`Report::Finished`].
+//!
+//! A restart (handshake `start_step = N`) loads the checkpoint, the DEM
+//! publishes the fields of step N, and step 3 runs from n = N + 1.
 //!
 //! A DEM-only case skips the gas node and every field message.
 
@@ -24,7 +29,9 @@ pub mod fields;
 use serde::{Deserialize, Serialize};
 
 /// Bumped on any change of a message or of the field layout.
-pub const PROTOCOL_VERSION: u32 = 1;
+/// 2: handshake carries start step, record and restart; checkpoint and
+/// snapshot commands; `Ready` carries the node's pid.
+pub const PROTOCOL_VERSION: u32 = 2;
 
 /// Who sends or receives a message.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -93,6 +100,15 @@ pub struct Handshake {
     pub snapshot_every: u64,
     /// Whether a gas node takes part (false for DEM-only scenes).
     pub coupled: bool,
+    /// The last completed step: 0 for a fresh run, N when restarting from the
+    /// checkpoint of step N (the first `Advance` is then N + 1, and the DEM's
+    /// initial fields carry step N).
+    pub start_step: u64,
+    /// Record: the folder where the node appends its inbound and outbound
+    /// field payloads to `trace.<node>.bin` ([`crate::trace`]).
+    pub record: Option<String>,
+    /// Restart: the checkpoint folder holding `<node>.bin` to load after the handshake.
+    pub restart: Option<String>,
 }
 
 /// Supervisor → node.
@@ -100,7 +116,20 @@ pub struct Handshake {
 pub enum Command {
     Handshake(Handshake),
     /// Advance to coupling step `step` (ending at simulated time `time`).
-    Advance { step: u64, time: f64 },
+    Advance {
+        step: u64,
+        time: f64,
+    },
+    /// Write the full state after `step` to `<dir>/<node>.bin`; answered by `Saved`.
+    Checkpoint {
+        step: u64,
+        dir: String,
+    },
+    /// Write a snapshot (VTK) of the state after `step` now; answered by `Saved`.
+    Snapshot {
+        step: u64,
+        time: f64,
+    },
     Finish,
 }
 
@@ -108,7 +137,12 @@ pub enum Command {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Report {
     /// Handshake accepted; `monitors` names the scalars every `StepDone` carries.
-    Ready { role: Role, monitors: Vec<String> },
+    /// `pid` lets the coupler watch a node it did not start (`--external`).
+    Ready {
+        role: Role,
+        monitors: Vec<String>,
+        pid: u32,
+    },
     StepDone {
         step: u64,
         time: f64,
@@ -119,6 +153,10 @@ pub enum Report {
         monitors: Vec<f64>,
     },
     Failed(Failure),
+    /// A checkpoint or snapshot of `step` is written.
+    Saved {
+        step: u64,
+    },
     Finished,
 }
 
@@ -132,15 +170,12 @@ pub struct Failure {
 
 /// Encode a control message (never fails for these types).
 pub fn encode<T: Serialize>(msg: &T) -> Vec<u8> {
-    bincode::serde::encode_to_vec(msg, bincode::config::standard())
-        .expect("control messages always encode")
+    bincode::serde::encode_to_vec(msg, bincode::config::standard()).expect("control messages always encode")
 }
 
 /// Decode a control message; a malformed one is a protocol error, not a panic.
 pub fn decode<T: for<'de> Deserialize<'de>>(bytes: &[u8]) -> Result<T, String> {
-    bincode::serde::decode_from_slice(bytes, bincode::config::standard())
-        .map(|(v, _)| v)
-        .map_err(|e| format!("malformed control message: {e}"))
+    bincode::serde::decode_from_slice(bytes, bincode::config::standard()).map(|(v, _)| v).map_err(|e| format!("malformed control message: {e}"))
 }
 
 #[cfg(test)]

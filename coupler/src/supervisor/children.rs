@@ -23,6 +23,9 @@ pub struct Node {
 #[derive(Default)]
 pub struct Children {
     nodes: Vec<Node>,
+    /// Nodes started by hand (`--external`): watched by pid once they said
+    /// Ready, never signalled (they are not ours).
+    external: Vec<(Role, Option<u32>)>,
 }
 
 /// Where the node binaries are: `AUGUR_BIN_DIR`, else beside this executable.
@@ -30,10 +33,7 @@ pub fn bin_dir() -> PathBuf {
     if let Some(d) = std::env::var_os("AUGUR_BIN_DIR") {
         return PathBuf::from(d);
     }
-    std::env::current_exe()
-        .ok()
-        .and_then(|p| p.parent().map(Path::to_path_buf))
-        .unwrap_or_else(|| PathBuf::from("."))
+    std::env::current_exe().ok().and_then(|p| p.parent().map(Path::to_path_buf)).unwrap_or_else(|| PathBuf::from("."))
 }
 
 pub fn binary(role: Role) -> PathBuf {
@@ -66,11 +66,28 @@ impl Children {
     }
 
     pub fn pid(&self, role: Role) -> Option<u32> {
-        self.nodes.iter().find(|n| n.role == role).map(|n| n.child.id())
+        let ext = self.external.iter().find(|e| e.0 == role).and_then(|e| e.1);
+        self.nodes.iter().find(|n| n.role == role).map(|n| n.child.id()).or(ext)
     }
 
-    /// Whether `role` still runs (roles that were never started count as alive).
+    /// `role` will be started by hand; its pid comes with its `Ready`.
+    pub fn expect_external(&mut self, role: Role) {
+        self.external.push((role, None));
+    }
+
+    /// The pid an external node sent in its `Ready`.
+    pub fn adopt(&mut self, role: Role, pid: u32) {
+        if let Some(e) = self.external.iter_mut().find(|e| e.0 == role) {
+            e.1 = Some(pid);
+        }
+    }
+
+    /// Whether `role` still runs (roles that were never started, and external
+    /// nodes before their `Ready`, count as alive).
     pub fn alive(&mut self, role: Role) -> bool {
+        if let Some(&(_, pid)) = self.external.iter().find(|e| e.0 == role) {
+            return pid.is_none_or(|p| process_exists(p as i32));
+        }
         match self.nodes.iter_mut().find(|n| n.role == role) {
             None => true,
             Some(n) => {
@@ -82,19 +99,22 @@ impl Children {
         }
     }
 
-    /// The first node that has exited, with a description of how.
+    /// The node that has died, with a description of how. When both have
+    /// exited, the one that did not exit with "peer died" (code 4) is the
+    /// cause: the other only noticed its death.
     pub fn first_dead(&mut self) -> Option<(Role, String)> {
-        let roles: Vec<Role> = self.nodes.iter().map(|n| n.role).collect();
-        for r in roles {
-            if !self.alive(r) {
-                return Some((r, self.describe(r)));
-            }
-        }
-        None
+        let roles: Vec<Role> = self.nodes.iter().map(|n| n.role).chain(self.external.iter().map(|e| e.0)).collect();
+        let dead: Vec<Role> = roles.into_iter().filter(|&r| !self.alive(r)).collect();
+        let noticed = |n: &Node| n.exited.and_then(|s| s.code()) == Some(crate::exit::PEER_DIED);
+        let cause = dead.iter().copied().find(|&r| self.nodes.iter().any(|n| n.role == r && !noticed(n))).or(dead.first().copied())?;
+        Some((cause, self.describe(cause)))
     }
 
     /// "exited with code 3" / "killed by signal 9 (SIGKILL)".
     pub fn describe(&self, role: Role) -> String {
+        if let Some((_, pid)) = self.external.iter().find(|e| e.0 == role) {
+            return format!("the external process (pid {}) is gone", pid.unwrap_or(0));
+        }
         let Some(n) = self.nodes.iter().find(|n| n.role == role) else { return "not started".into() };
         match n.exited {
             None => "still running".into(),
@@ -145,6 +165,15 @@ impl Children {
 impl Drop for Children {
     fn drop(&mut self) {
         self.stop_all();
+    }
+}
+
+/// A process that exists and is not a zombie (an external node is not our
+/// child, so `waitpid` cannot tell).
+fn process_exists(pid: i32) -> bool {
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        Err(_) => false,
+        Ok(s) => !s.rsplit(')').next().unwrap_or("").trim_start().starts_with(['Z', 'X']),
     }
 }
 

@@ -2,6 +2,7 @@
 //! handshake and drives the schedule documented in [`crate::protocol`].
 
 mod children;
+mod pause;
 mod progress;
 mod report;
 mod stepping;
@@ -20,6 +21,24 @@ pub struct RunOptions {
     pub out_dir: Option<PathBuf>,
     /// Show the progress bar (it also hides itself when stderr is not a terminal).
     pub progress: bool,
+    /// Write every exchanged message to `trace.bin` (and each node's fields to
+    /// `trace.<node>.bin`) in the output folder.
+    pub record: bool,
+    /// Stop before each coupling step and read commands from stdin.
+    pub pause: bool,
+    /// Do not start this node: print its command line and wait for it.
+    pub external: Option<Role>,
+    /// Checkpoint every this many steps (overrides `[run] checkpoint_every`).
+    pub checkpoint_every: Option<u64>,
+    /// Continue from this checkpoint folder (`<out>/checkpoints/step_NNNNNN`).
+    pub restart: Option<PathBuf>,
+}
+
+impl RunOptions {
+    /// A plain run of `case_path`: no recording, pausing, external node or restart.
+    pub fn new(case_path: PathBuf) -> Self {
+        Self { case_path, out_dir: None, progress: false, record: false, pause: false, external: None, checkpoint_every: None, restart: None }
+    }
 }
 
 /// Why a run failed; each maps to a documented exit code.
@@ -43,12 +62,20 @@ pub enum RunError {
     Verification(Vec<String>),
     #[error("{0}")]
     Other(String),
+    /// A failure after a checkpoint was written: the run can continue from it.
+    #[error("{source}\nlast checkpoint: {checkpoint} (continue with `coupler run {case} --restart {checkpoint}`)")]
+    AfterCheckpoint { source: Box<RunError>, checkpoint: String, case: String },
+    /// `quit` at the pause prompt: the nodes were finished cleanly.
+    #[error("stopped by `quit` before step {0}")]
+    Stopped(u64),
 }
 
 impl RunError {
     pub fn exit_code(&self) -> i32 {
         use crate::exit::*;
         match self {
+            RunError::AfterCheckpoint { source, .. } => source.exit_code(),
+            RunError::Stopped(_) => OK,
             RunError::Case(_) => USAGE,
             RunError::NodeFailed { .. } | RunError::Verification(_) => DIVERGED_OR_VERIFICATION,
             RunError::PeerDied { .. } | RunError::Transport { .. } | RunError::Interrupted(_) => PEER_DIED,
@@ -70,7 +97,7 @@ pub fn new_run_id() -> String {
     format!("{}x{:x}", std::process::id(), (nanos & 0xffff_ffff) as u64)
 }
 
-/// The handshake every node receives.
+/// The handshake every node receives (a fresh run: no record, no restart).
 pub fn handshake(case: &Case, run_id: &str) -> Handshake {
     Handshake {
         run_id: run_id.to_string(),
@@ -81,7 +108,10 @@ pub fn handshake(case: &Case, run_id: &str) -> Handshake {
         substeps: case.dem.substeps,
         steps: case.run.steps,
         snapshot_every: case.run.snapshot_every,
-        coupled: case.gas.is_some(),
+        coupled: case.gas.is_some() && case.has_dem,
+        start_step: 0,
+        record: None,
+        restart: None,
     }
 }
 
@@ -101,7 +131,7 @@ pub fn run(opts: &RunOptions) -> Result<Outcome, RunError> {
     let run = RunConfig { run_id: run_id.clone() };
     tracing::info!(case = %case.name, run_id, out = %out_dir.display(), steps = case.run.steps, "starting run");
 
-    let result = stepping::drive(&case, &case_path, &out_dir, &run, opts.progress);
+    let result = stepping::drive(&case, &case_path, &out_dir, &run, opts);
     transport::cleanup_run(&run);
     let summary = result?;
     Ok(Outcome { out_dir, summary })
@@ -109,13 +139,5 @@ pub fn run(opts: &RunOptions) -> Result<Outcome, RunError> {
 
 /// Arguments a node binary gets from the coupler.
 pub fn node_args(case_path: &Path, run_id: &str, out: &Path) -> Vec<String> {
-    vec![
-        "run".into(),
-        "--case".into(),
-        case_path.display().to_string(),
-        "--run-id".into(),
-        run_id.into(),
-        "--out".into(),
-        out.display().to_string(),
-    ]
+    vec!["run".into(), "--case".into(), case_path.display().to_string(), "--run-id".into(), run_id.into(), "--out".into(), out.display().to_string()]
 }

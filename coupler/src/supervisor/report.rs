@@ -14,12 +14,12 @@ use std::path::Path;
 pub fn finish(case: &Case, out: &Path, series: &Series, timing: &[Timing; 2], loop_s: f64, total_s: f64) -> Result<Value, RunError> {
     let (gas, dem) = (&timing[0], &timing[1]);
     let exchange = (loop_s - gas.compute_s - dem.compute_s).max(0.0);
-    let verdict = verify::evaluate(case, series).map_err(RunError::Other)?;
+    let verdict = verify::evaluate(case, series, out).map_err(RunError::Other)?;
     let mut summary = json!({
         "case": case.name,
         "steps": case.run.steps,
         "end_time": case.run.end_time,
-        "coupled": case.gas.is_some(),
+        "coupled": case.gas.is_some() && case.has_dem,
         "particles": case.dem.particle_count(),
         "wall_time_s": {
             "total": total_s,
@@ -40,6 +40,11 @@ pub fn finish(case: &Case, out: &Path, series: &Series, timing: &[Timing; 2], lo
             info.insert(k.clone(), json!(x));
         }
         summary["info"] = Value::Object(info);
+        let mut limits = Map::new();
+        for (k, x, l) in &v.limits {
+            limits.insert(k.clone(), json!({ "value": x, "limit": l }));
+        }
+        summary["limits"] = Value::Object(limits);
         summary["verification"] = json!({ "tolerance": v.tolerance, "passed": v.passed() });
         failures = v.failures();
     }
@@ -67,6 +72,10 @@ fn print_table(case: &Case, s: &Value, verdict: Option<&verify::Verdict>) {
         for (name, m) in &v.metrics {
             let mark = if m.relative_error() <= v.tolerance { "" } else { "  FAIL" };
             println!("{:<32} {:>14.6e} {:>14.6e} {:>10.3}{mark}", name, m.value, m.reference, 100.0 * m.relative_error());
+        }
+        for (name, x, l) in &v.limits {
+            let mark = if x <= l { "" } else { "  FAIL" };
+            println!("{:<32} {:>14.6e} {:>14} {:>10}{mark}", name, x, format!("≤ {l:.3e}"), "");
         }
         for (name, x) in &v.info {
             println!("{:<32} {:>14.6e}", name, x);

@@ -183,6 +183,14 @@ fn remove_run(tag: &str, label: &str) -> bool {
     gone
 }
 
+/// Whether the run `tag` (a run id `<coupler pid>x<clock>`) has lost its
+/// coupler: then no node can join it any more, however young it is. A
+/// reused pid only defers the cleanup to the age rule.
+fn coupler_gone(tag: &str) -> bool {
+    let Some((pid, _)) = tag.split_once('x') else { return false };
+    pid.parse::<u32>().is_ok_and(|p| !std::path::Path::new(&format!("/proc/{p}")).exists())
+}
+
 /// A run directory younger than this may belong to a run that is starting
 /// and has not registered its first node yet: leave it alone.
 const ORPHAN_MIN_AGE: Duration = Duration::from_secs(30);
@@ -208,7 +216,7 @@ pub fn cleanup_orphans() -> usize {
             .ok()
             .and_then(|t| t.elapsed().ok())
             .is_some_and(|age| age >= ORPHAN_MIN_AGE);
-        if is_tag(&tag) && old_enough && remove_run(&tag, &tag) {
+        if is_tag(&tag) && (old_enough || coupler_gone(&tag)) && remove_run(&tag, &tag) {
             removed += 1;
         }
     }

@@ -38,14 +38,26 @@ pub struct Endpoint {
     node: Node<Svc>,
 }
 
+/// Which nodes take part in a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layout {
+    /// DEM alone (a case without `[gas]`): control messages only.
+    DemOnly,
+    /// Gas alone (a case without `[dem]`: pure fluid or a frozen bed).
+    GasOnly,
+    /// Both nodes, exchanging fields every coupling step.
+    Coupled,
+}
+
 /// The roles `me` exchanges messages with.
-fn peers_of(me: Role, coupled: bool) -> Vec<Role> {
-    let all: &[Role] = match (me, coupled) {
-        (Role::Coupler, false) => &[Role::Dem],
-        (Role::Coupler, true) => &[Role::Dem, Role::Gas],
-        (Role::Dem, false) => &[Role::Coupler],
-        (Role::Dem, true) => &[Role::Coupler, Role::Gas],
-        (Role::Gas, _) => &[Role::Coupler, Role::Dem],
+fn peers_of(me: Role, layout: Layout) -> Vec<Role> {
+    let all: &[Role] = match (me, layout) {
+        (Role::Coupler, Layout::DemOnly) => &[Role::Dem],
+        (Role::Coupler, Layout::GasOnly) => &[Role::Gas],
+        (Role::Coupler, Layout::Coupled) => &[Role::Dem, Role::Gas],
+        (Role::Dem, Layout::Coupled) => &[Role::Coupler, Role::Gas],
+        (Role::Gas, Layout::Coupled) => &[Role::Coupler, Role::Dem],
+        (_, _) => &[Role::Coupler],
     };
     all.to_vec()
 }
@@ -54,18 +66,32 @@ impl Endpoint {
     /// Open this role's ports. `n_cells` sizes the field channels once
     /// (None = no field channels, DEM-only run); the coupler uses it to size
     /// its command channels for the handshake's grid mask.
+    /// A node with `coupled = false` runs alone with the coupler (the DEM of
+    /// a DEM-only run, the gas of a gas-only run); the coupler passes its
+    /// [`Layout`] to [`Endpoint::open_layout`].
     pub fn open(
         run: &RunConfig,
         me: Role,
         n_cells: Option<usize>,
         coupled: bool,
     ) -> Result<Endpoint, TransportError> {
+        let layout = match (coupled, me) {
+            (true, _) => Layout::Coupled,
+            (false, Role::Gas) => Layout::GasOnly,
+            (false, _) => Layout::DemOnly,
+        };
+        Endpoint::open_layout(run, me, n_cells, layout)
+    }
+
+    /// Open this role's ports for a run of the given layout.
+    pub fn open_layout(
+        run: &RunConfig,
+        me: Role,
+        n_cells: Option<usize>,
+        layout: Layout,
+    ) -> Result<Endpoint, TransportError> {
         init_logging();
-        if me == Role::Gas && !coupled {
-            return Err(TransportError::Protocol(
-                "a gas node only takes part in coupled runs".into(),
-            ));
-        }
+        let coupled = layout == Layout::Coupled;
         let field_cells = match (me, coupled, n_cells) {
             (Role::Coupler, _, _) | (_, false, _) => None,
             (_, true, Some(n)) if n > 0 => Some(n),
@@ -85,7 +111,7 @@ impl Endpoint {
             .create::<Svc>()
             .map_err(ipc_err(format!("create node {name} of run {}", run.run_id)))?;
 
-        let peers = peers_of(me, coupled);
+        let peers = peers_of(me, layout);
         let wake = WakeListener::open(&node, me)?;
         let mut commands_out = Vec::new();
         let mut reports_in = Vec::new();

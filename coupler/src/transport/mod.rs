@@ -40,7 +40,7 @@ mod tests_faults;
 
 pub use cleanup::{cleanup_orphans, cleanup_run, cleanup_stale, shm_entries};
 pub use config::RunConfig;
-pub use endpoint::Endpoint;
+pub use endpoint::{Endpoint, Layout};
 pub use fields_channel::FieldHeader;
 
 use std::time::Duration;

@@ -48,6 +48,9 @@ fn handshake(run: &RunConfig, steps: u64, coupled: bool) -> Command {
         steps,
         snapshot_every: 0,
         coupled,
+        start_step: 0,
+        record: None,
+        restart: None,
     })
 }
 
@@ -97,7 +100,7 @@ fn node_loop(run: RunConfig, me: Role, n: usize, salt: u64) -> Result<u64, Trans
         match ep.recv_command(LONG, &mut always)? {
             Command::Handshake(_) => ep.send_report(&Report::Ready {
                 role: me,
-                monitors: vec![],
+                monitors: vec![], pid: 0,
             })?,
             Command::Advance { step, time } => {
                 // Gas reads DEM's previous step; DEM reads gas's current one.
@@ -131,6 +134,7 @@ fn node_loop(run: RunConfig, me: Role, n: usize, salt: u64) -> Result<u64, Trans
                 ep.send_report(&Report::Finished)?;
                 return Ok(verified);
             }
+            Command::Checkpoint { step, .. } | Command::Snapshot { step, .. } => ep.send_report(&Report::Saved { step })?,
         }
     }
 }
@@ -152,7 +156,7 @@ fn coupled_run(run: &RunConfig, n: usize, steps: u64, salt: u64) -> Result<(), S
                 rep,
                 Report::Ready {
                     role: node,
-                    monitors: vec![]
+                    monitors: vec![], pid: 0,
                 }
             );
         }
@@ -214,7 +218,7 @@ fn command_report_round_trip() {
             let reply = match &cmd {
                 Command::Handshake(_) => Report::Ready {
                     role: Role::Dem,
-                    monitors: vec!["e_kin".into()],
+                    monitors: vec!["e_kin".into()], pid: 0,
                 },
                 Command::Advance { step, time } => Report::StepDone {
                     step: *step,
@@ -223,6 +227,7 @@ fn command_report_round_trip() {
                     exchange_s: 0.25,
                     monitors: vec![2.0 * *step as f64],
                 },
+                Command::Checkpoint { step, .. } | Command::Snapshot { step, .. } => Report::Saved { step: *step },
                 Command::Finish => Report::Finished,
             };
             ep.send_report(&reply)?;
@@ -242,7 +247,7 @@ fn command_report_round_trip() {
         ready,
         Report::Ready {
             role: Role::Dem,
-            monitors: vec!["e_kin".into()]
+            monitors: vec!["e_kin".into()], pid: 0,
         }
     );
     for step in 1..=3u64 {

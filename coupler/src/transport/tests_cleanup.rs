@@ -133,7 +133,7 @@ fn child_dem_node() {
     ep.wait_connected(LONG, &mut always).unwrap();
     ep.send_report(&Report::Ready {
         role: Role::Dem,
-        monitors: vec![],
+        monitors: vec![], pid: 0,
     })
     .unwrap();
     std::thread::sleep(Duration::from_secs(60));
@@ -155,7 +155,7 @@ fn sigkilled_node_is_detected_and_cleaned() {
         ready,
         Report::Ready {
             role: Role::Dem,
-            monitors: vec![]
+            monitors: vec![], pid: 0,
         }
     );
     assert!(coupler.peer_alive(Role::Dem));

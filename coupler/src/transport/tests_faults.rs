@@ -144,8 +144,10 @@ fn undelivered_fields_and_wrong_step_are_errors() {
 #[test]
 fn invalid_role_setups_are_refused() {
     let run = unique_run("refuse");
+    // A gas node of a coupled run needs cells for its field channels (alone,
+    // `coupled = false`, it is a gas-only run and needs none).
     assert!(matches!(
-        Endpoint::open(&run, Role::Gas, Some(4), false),
+        Endpoint::open(&run, Role::Gas, None, true),
         Err(TransportError::Protocol(_))
     ));
     assert!(matches!(

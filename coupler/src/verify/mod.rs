@@ -4,6 +4,8 @@
 pub mod references;
 mod settling;
 mod beds;
+mod gas;
+pub mod ghia;
 
 use crate::case::{Case, VerificationKind};
 use crate::output::Metric;
@@ -86,29 +88,40 @@ pub struct Verdict {
     pub metrics: Vec<(String, Metric)>,
     /// Figures reported beside the metrics without a pass/fail (e.g. onset estimates).
     pub info: Vec<(String, f64)>,
+    /// Error measures with their own bound (name, value, limit): pass when
+    /// value ≤ limit (e.g. a maximum deviation from tabulated points).
+    pub limits: Vec<(String, f64, f64)>,
     pub tolerance: f64,
 }
 
 impl Verdict {
     pub fn passed(&self) -> bool {
-        self.metrics.iter().all(|(_, m)| m.relative_error() <= self.tolerance)
+        self.metrics.iter().all(|(_, m)| m.relative_error() <= self.tolerance) && self.limits.iter().all(|(_, v, l)| v <= l)
     }
     pub fn failures(&self) -> Vec<String> {
-        self.metrics
+        let mut f: Vec<String> = self
+            .metrics
             .iter()
             .filter(|(_, m)| !(m.relative_error() <= self.tolerance))
             .map(|(n, m)| format!("{n}: {:.6e} vs reference {:.6e} ({:.2} % > {:.2} %)", m.value, m.reference, 100.0 * m.relative_error(), 100.0 * self.tolerance))
-            .collect()
+            .collect();
+        f.extend(self.limits.iter().filter(|(_, v, l)| !(v <= l)).map(|(n, v, l)| format!("{n}: {v:.6e} > limit {l:.6e}")));
+        f
     }
 }
 
-/// Evaluate the case's verification over the run's series.
-pub fn evaluate(case: &Case, series: &Series) -> Result<Option<Verdict>, String> {
+/// Evaluate the case's verification over the run's series and the final
+/// fields the nodes wrote into `out`.
+pub fn evaluate(case: &Case, series: &Series, out: &std::path::Path) -> Result<Option<Verdict>, String> {
     let Some(v) = &case.verification else { return Ok(None) };
     let mut verdict = match v.kind {
         VerificationKind::SettlingSphere => settling::evaluate(case, series)?,
         VerificationKind::ErgunBed => beds::ergun(case, series)?,
         VerificationKind::FluidizedBed => beds::fluidized(case, series)?,
+        VerificationKind::Cavity => gas::cavity(case, out)?,
+        VerificationKind::Channel => gas::channel(case, out)?,
+        VerificationKind::TaylorGreen => gas::taylor_green(case, series)?,
+        VerificationKind::FrozenBed => gas::frozen_bed(case, series)?,
     };
     verdict.tolerance = v.tolerance;
     Ok(Some(verdict))

@@ -145,8 +145,8 @@ impl Dampers {
 /// evaluation (read by the contacts), `next` being accumulated.
 #[derive(Debug, Clone, Default)]
 pub struct DamperRates {
-    prev: Vec<[f64; 2]>,
-    next: Vec<[f64; 2]>,
+    pub(crate) prev: Vec<[f64; 2]>,
+    pub(crate) next: Vec<[f64; 2]>,
 }
 
 impl DamperRates {

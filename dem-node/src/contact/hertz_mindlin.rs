@@ -18,6 +18,7 @@
 //! friction; the damping form is empirical (Tsuji-type, γ ∝ δ^¼).
 
 use super::damping::DamperContext;
+use super::ContactLaw;
 use crate::params::{ContactPair, EffectiveModuli, Vec3};
 use std::f64::consts::PI;
 
@@ -72,6 +73,9 @@ pub struct ContactForce {
     /// Relaxation rates [c_n, c_t] of the dampers that act [1/s] (0 for a damper
     /// cut by the repulsion-only limit or by sliding), for the next rate bounds.
     pub rates: [f64; 2],
+    /// Secant normal stiffness F_el/δ [N/m] (the k_n of the elastic–plastic
+    /// rolling spring, [`super::rolling`]).
+    pub stiffness: f64,
 }
 
 /// Force on body i from contact with body j.
@@ -162,6 +166,25 @@ pub fn hertz_mindlin(
             if f_n_trial > 0.0 { c_n } else { 0.0 },
             if sliding { 0.0 } else { c_t },
         ],
+        stiffness: 2.0 / 3.0 * s_n,
+    }
+}
+
+impl ContactLaw for HmCoeffs {
+    #[inline(always)]
+    fn force(
+        &self,
+        delta: f64,
+        r_star: f64,
+        m_star: f64,
+        n: &Vec3,
+        vn: f64,
+        u: &Vec3,
+        dt_slip: f64,
+        dampers: &DamperContext,
+        xi: &mut Vec3,
+    ) -> ContactForce {
+        hertz_mindlin(self, delta, r_star, m_star, n, vn, u, dt_slip, dampers, xi)
     }
 }
 
@@ -178,13 +201,7 @@ mod tests {
             young: 48e9,
             poisson: 0.2,
         };
-        HmCoeffs::new(
-            EffectiveModuli::of(&m, &m),
-            &ContactPair {
-                restitution: e,
-                friction: mu,
-            },
-        )
+        HmCoeffs::new(EffectiveModuli::of(&m, &m), &ContactPair::hertz(e, mu))
     }
 
     #[test]

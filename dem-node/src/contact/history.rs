@@ -18,8 +18,9 @@ pub struct PairHistory {
     old_start: Vec<u32>,
     old_partner: Vec<u32>,
     old_xi: Vec<Vec3>,
-    /// this evaluation, in discovery order: (a, b, ξ)
-    new: Vec<(u32, u32, Vec3)>,
+    old_roll: Vec<Vec3>,
+    /// this evaluation, in discovery order: (a, b, ξ, rolling spring)
+    new: Vec<(u32, u32, Vec3, Vec3)>,
 }
 
 impl PairHistory {
@@ -29,6 +30,7 @@ impl PairHistory {
             old_start: vec![0; n + 1],
             old_partner: Vec::with_capacity(4 * n),
             old_xi: Vec::with_capacity(4 * n),
+            old_roll: Vec::new(),
             new: Vec::with_capacity(4 * n),
         }
     }
@@ -38,7 +40,7 @@ impl PairHistory {
         let n = self.old_start.len() - 1;
         let start = &mut self.old_start;
         start.fill(0);
-        for &(a, _, _) in &self.new {
+        for &(a, _, _, _) in &self.new {
             start[a as usize + 1] += 1;
         }
         for a in 0..n {
@@ -49,12 +51,15 @@ impl PairHistory {
         self.old_partner.resize(m, 0);
         self.old_xi.clear();
         self.old_xi.resize(m, Vec3::zeros());
+        self.old_roll.clear();
+        self.old_roll.resize(m, Vec3::zeros());
         // scatter, keeping discovery order within each a; start[a] runs ahead
         // and is shifted back afterwards
-        for &(a, b, xi) in &self.new {
+        for &(a, b, xi, roll) in &self.new {
             let k = start[a as usize] as usize;
             self.old_partner[k] = b;
             self.old_xi[k] = xi;
+            self.old_roll[k] = roll;
             start[a as usize] += 1;
         }
         for a in (1..=n).rev() {
@@ -68,19 +73,29 @@ impl PairHistory {
     /// (zero for a new contact).
     #[inline]
     pub fn previous(&self, a: usize, b: usize) -> Vec3 {
+        self.lookup(a, b).map_or(Vec3::zeros(), |(xi, _)| xi)
+    }
+
+    /// (ξ, rolling spring) of pair (a, b), a < b, if it was touching at the
+    /// previous evaluation.
+    #[inline]
+    pub fn lookup(&self, a: usize, b: usize) -> Option<(Vec3, Vec3)> {
         let (s, e) = (self.old_start[a] as usize, self.old_start[a + 1] as usize);
-        for k in s..e {
-            if self.old_partner[k] == b as u32 {
-                return self.old_xi[k];
-            }
-        }
-        Vec3::zeros()
+        (s..e)
+            .find(|&k| self.old_partner[k] == b as u32)
+            .map(|k| (self.old_xi[k], self.old_roll[k]))
     }
 
     /// Record pair (a, b), a < b, as in contact now with displacement `xi`.
     #[inline]
     pub fn store(&mut self, a: usize, b: usize, xi: Vec3) {
-        self.new.push((a as u32, b as u32, xi));
+        self.new.push((a as u32, b as u32, xi, Vec3::zeros()));
+    }
+
+    /// [`PairHistory::store`] with the rolling spring torque too.
+    #[inline]
+    pub fn store_with_roll(&mut self, a: usize, b: usize, xi: Vec3, roll: Vec3) {
+        self.new.push((a as u32, b as u32, xi, roll));
     }
 
     /// Number of pair contacts of the latest evaluation.
@@ -92,7 +107,7 @@ impl PairHistory {
     pub fn contacts(&self) -> impl Iterator<Item = (usize, usize, Vec3)> + '_ {
         self.new
             .iter()
-            .map(|&(a, b, xi)| (a as usize, b as usize, xi))
+            .map(|&(a, b, xi, _)| (a as usize, b as usize, xi))
     }
 }
 

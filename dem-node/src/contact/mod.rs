@@ -1,10 +1,75 @@
-//! Contact mechanics: the Hertz–Mindlin force law, the implicit integration of
-//! its dampers and the per-pair tangential history it needs.
+//! Contact mechanics: the force laws (Hertz–Mindlin, linear spring–dashpot,
+//! Hertz–Mindlin with JKR cohesion), rolling resistance, the implicit
+//! integration of the dampers and the per-pair history they need.
+//!
+//! The laws and rolling models are chosen per contact pair (particle–particle,
+//! particle–wall) by the enums of [`crate::params`]; the solver turns them into
+//! coefficient structs once and dispatches on them outside the pair loop
+//! ([`dispatch`]), so every loop is a monomorphized generic function over a
+//! [`ContactLaw`] and a [`RollingLaw`]: no dynamic call per contact.
 
 pub mod damping;
+pub mod dispatch;
 pub mod hertz_mindlin;
 pub mod history;
+pub mod jkr;
+pub mod linear;
+pub mod pair;
+pub mod rolling;
 
 pub use damping::{DamperContext, DamperRates};
 pub use hertz_mindlin::{restitution_beta, ContactForce, HmCoeffs};
 pub use history::PairHistory;
+pub use rolling::RollingLaw;
+
+use crate::params::Vec3;
+
+/// A normal-plus-tangential contact force law.
+pub trait ContactLaw {
+    /// Whether a touching contact survives a small negative overlap (cohesion):
+    /// then [`ContactLaw::reach`] is consulted for pairs that were touching.
+    const COHESIVE: bool = false;
+
+    /// Separation (−δ ≥ 0) up to which a contact that was touching holds [m].
+    #[inline(always)]
+    fn reach(&self, _r_star: f64) -> f64 {
+        0.0
+    }
+
+    /// Force on body i from contact with body j; the arguments are those of
+    /// [`hertz_mindlin::hertz_mindlin`] (δ may be negative down to −reach for a
+    /// cohesive law).
+    #[allow(clippy::too_many_arguments)]
+    fn force(
+        &self,
+        delta: f64,
+        r_star: f64,
+        m_star: f64,
+        n: &Vec3,
+        vn: f64,
+        u: &Vec3,
+        dt_slip: f64,
+        dampers: &DamperContext,
+        xi: &mut Vec3,
+    ) -> ContactForce;
+}
+
+/// Rotate a stored tangential vector into the current tangent plane of normal
+/// `n`, keeping its length (the contact frame turns with the pair; keeping the
+/// length keeps the stored elastic energy). Shared by the tangential spring and
+/// the elastic–plastic rolling spring.
+#[inline(always)]
+pub fn rotate_into_plane(v: &mut Vec3, n: &Vec3) {
+    let vn = v.dot(n);
+    if vn != 0.0 {
+        let old2 = v.norm_squared();
+        let mut t = *v - n * vn;
+        let new2 = t.norm_squared();
+        if new2 > 1e-24 * old2 {
+            t *= (old2 / new2).sqrt();
+        } else {
+            t = Vec3::zeros();
+        }
+        *v = t;
+    }
+}

@@ -32,15 +32,10 @@ pub fn box_params_sized(dt: f64, young: f64, xy: f64, z: f64) -> DemParams {
         gravity: Vec3::new(0.0, 0.0, -9.81),
         particle: mat,
         wall: mat,
-        particle_particle: ContactPair {
-            restitution: 0.3,
-            friction: 0.5,
-        },
-        particle_wall: ContactPair {
-            restitution: 0.3,
-            friction: 0.5,
-        },
+        particle_particle: ContactPair::hertz(0.3, 0.5),
+        particle_wall: ContactPair::hertz(0.3, 0.5),
         walls,
+        meshes: Vec::new(),
         domain_min: Vec3::new(-0.001, -0.001, -0.001),
         domain_max: Vec3::new(xy + 0.001, xy + 0.001, 1.5 * z),
         fluid: None,
@@ -49,10 +44,7 @@ pub fn box_params_sized(dt: f64, young: f64, xy: f64, z: f64) -> DemParams {
 
 /// No walls, no gravity, a 0.4 m cube around the origin (impact tests).
 pub fn free_params(dt: f64, mat: Material, restitution: f64) -> DemParams {
-    let pair = ContactPair {
-        restitution,
-        friction: 0.5,
-    };
+    let pair = ContactPair::hertz(restitution, 0.5);
     DemParams {
         dt,
         gravity: Vec3::zeros(),
@@ -65,6 +57,7 @@ pub fn free_params(dt: f64, mat: Material, restitution: f64) -> DemParams {
         particle_particle: pair,
         particle_wall: pair,
         walls: Vec::new(),
+        meshes: Vec::new(),
         domain_min: Vec3::repeat(-0.2),
         domain_max: Vec3::repeat(0.2),
         fluid: None,

@@ -24,10 +24,7 @@ fn setup(dt: f64, rho_p: f64) -> (Dem, GasFrozen) {
         young: 1e7,
         poisson: 0.3,
     };
-    let pair = ContactPair {
-        restitution: 0.5,
-        friction: 0.5,
-    };
+    let pair = ContactPair::hertz(0.5, 0.5);
     let grid = CouplingGrid {
         origin: Vec3::new(-0.005, -0.005, -0.3),
         spacing: Vec3::repeat(0.001),
@@ -41,6 +38,7 @@ fn setup(dt: f64, rho_p: f64) -> (Dem, GasFrozen) {
         particle_particle: pair,
         particle_wall: pair,
         walls: Vec::new(),
+        meshes: Vec::new(),
         domain_min: Vec3::new(-0.005, -0.005, -0.3),
         domain_max: Vec3::new(0.005, 0.005, 0.005),
         fluid: Some(FluidProps {

@@ -18,10 +18,7 @@ fn params(drag: Option<DragLaw>) -> DemParams {
         young: 1e7,
         poisson: 0.3,
     };
-    let pair = ContactPair {
-        restitution: 0.5,
-        friction: 0.5,
-    };
+    let pair = ContactPair::hertz(0.5, 0.5);
     DemParams {
         dt: 1e-5,
         gravity: Vec3::new(0.0, 0.0, -9.81),
@@ -30,6 +27,7 @@ fn params(drag: Option<DragLaw>) -> DemParams {
         particle_particle: pair,
         particle_wall: pair,
         walls: Vec::new(),
+        meshes: Vec::new(),
         domain_min: Vec3::repeat(-0.01),
         domain_max: Vec3::repeat(0.01),
         fluid: drag.map(|drag| FluidProps {

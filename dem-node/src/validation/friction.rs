@@ -31,10 +31,7 @@ fn sphere_on_floor(g: Vec3, v0: Vec3) -> Dem {
     let load = -g.z * m;
     let delta = (load / (4.0 / 3.0 * e_star * R.sqrt())).powf(2.0 / 3.0);
     let period = 2.0 * PI * (m / (1.5 * load / delta)).sqrt();
-    let pair = ContactPair {
-        restitution: 0.5,
-        friction: MU,
-    };
+    let pair = ContactPair::hertz(0.5, MU);
     let params = DemParams {
         dt: period / 40.0,
         gravity: g,
@@ -43,6 +40,7 @@ fn sphere_on_floor(g: Vec3, v0: Vec3) -> Dem {
         particle_particle: pair,
         particle_wall: pair,
         walls: vec![PlaneWall::new(Vec3::zeros(), Vec3::z())],
+        meshes: Vec::new(),
         domain_min: Vec3::new(-1.0, -0.1, -0.01),
         domain_max: Vec3::new(1.0, 0.1, 0.1),
         fluid: None,

@@ -272,6 +272,36 @@ fn realized_restitution_of_repulsive_damped_contact() {
 }
 
 #[test]
+fn hertz_restitution_sweep_point_one_to_point_nine() {
+    // realized vs requested for e = 0.1 … 0.9: the DEM against the ODE of the
+    // same repulsion-only law within 1 %, and above the requested value
+    let alox = Material {
+        density: 4000.0,
+        young: 380e9,
+        poisson: 0.23,
+    };
+    let (r, v) = (2.5e-3, 3.9);
+    let e_star = alox.young / (1.0 - alox.poisson * alox.poisson);
+    let m = mass(&alox, r);
+    let t_c = hertz(e_star, r, m, v).2;
+    for k in 1..=9 {
+        let e = k as f64 / 10.0;
+        let reference = realized_restitution(e_star, r, m, v, e, t_c);
+        let (meas, _) = on_plane(alox, r, v, e, 50.0);
+        eprintln!(
+            "hertz e requested {e:.1}: realized {:.4}, ODE {reference:.4}",
+            meas.restitution
+        );
+        assert!(reference >= e);
+        assert!(
+            (meas.restitution / reference - 1.0).abs() < 0.01,
+            "e = {e}: DEM {} vs ODE {reference}",
+            meas.restitution
+        );
+    }
+}
+
+#[test]
 fn oblique_frictional_impact_conserves_linear_and_angular_momentum() {
     // off-centre collision with spin: friction and torques act, no external force
     let glass = Material {

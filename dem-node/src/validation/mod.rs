@@ -2,10 +2,12 @@
 //! (test-cards.md). Compiled for tests only.
 
 pub(crate) mod common;
+mod contact_models;
 mod determinism;
 mod fluid;
 mod fluid_fields;
 mod friction;
 mod impact;
+mod mesh_walls;
 mod quiescence;
 mod settling;

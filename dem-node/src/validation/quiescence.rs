@@ -24,10 +24,7 @@ fn steel() -> Material {
 }
 
 fn params(dt: f64, gravity: Vec3, walls: Vec<PlaneWall>, lo: Vec3, hi: Vec3) -> DemParams {
-    let pair = ContactPair {
-        restitution: 0.1,
-        friction: 0.3,
-    };
+    let pair = ContactPair::hertz(0.1, 0.3);
     DemParams {
         dt,
         gravity,
@@ -36,6 +33,7 @@ fn params(dt: f64, gravity: Vec3, walls: Vec<PlaneWall>, lo: Vec3, hi: Vec3) -> 
         particle_particle: pair,
         particle_wall: pair,
         walls,
+        meshes: Vec::new(),
         domain_min: lo,
         domain_max: hi,
         fluid: None,

@@ -35,15 +35,10 @@ fn sphere_resting_on_plane_reaches_hertz_static_overlap() {
         gravity: Vec3::new(0.0, 0.0, -g),
         particle: glass,
         wall: steel,
-        particle_particle: ContactPair {
-            restitution: 0.5,
-            friction: 0.5,
-        },
-        particle_wall: ContactPair {
-            restitution: 0.5,
-            friction: 0.5,
-        },
+        particle_particle: ContactPair::hertz(0.5, 0.5),
+        particle_wall: ContactPair::hertz(0.5, 0.5),
         walls: vec![PlaneWall::new(Vec3::zeros(), Vec3::z())],
+        meshes: Vec::new(),
         domain_min: Vec3::new(-0.1, -0.1, -0.01),
         domain_max: Vec3::new(0.1, 0.1, 0.1),
         fluid: None,

@@ -1,0 +1,410 @@
+//! Export and import of a [`Dem`]'s full dynamic state, so that a run
+//! continued from a checkpoint is bit-identical to one that never stopped.
+//!
+//! [`DemState`] is a plain struct of everything a step reads that an earlier
+//! step wrote: the particles, the neighbour list with its tangential (and
+//! rolling) histories and its reference positions (they decide when it is
+//! rebuilt, and its pair order is the force summation order), the wall
+//! contacts, the implicit dampers' predicted velocities, forces and rates,
+//! the contact tally, the particles' coupling cells, each triangle mesh's
+//! pose, clock, near list (with histories) and load, the clock and the step
+//! count. What `Dem::new` derives from the parameters (contact coefficients,
+//! inverse masses, volumes) and what every step recomputes before reading
+//! (linked cells, the step's voidage, the field scratch) is not saved.
+//!
+//! A field added to the solver and not added here makes the restart test
+//! (`tests/tests/restart.rs`) fail: a restarted run then differs.
+//!
+//! Bytes: a magic word, then little-endian u64 lengths and 64-bit words (f64
+//! by their bits), in the order of [`DemState::visit`], which both directions
+//! use. No serde here: the library stays free of serialisation frameworks.
+
+use crate::error::DemError;
+use crate::geometry::mesh::{MeshLoad, MeshPair};
+use crate::neighbour_list::ListedPair;
+use crate::params::Vec3;
+use crate::solver::Dem;
+use crate::stats::ContactTally;
+
+const MAGIC: u64 = 0x4155_4744_454d_0004; // "AUGDEM", format 4
+
+/// The full dynamic state of a [`Dem`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DemState {
+    pub time: f64,
+    pub steps: u64,
+    pub forces_ready: bool,
+    pub pos: Vec<Vec3>,
+    pub vel: Vec<Vec3>,
+    pub omega: Vec<Vec3>,
+    pub force: Vec<Vec3>,
+    pub torque: Vec<Vec3>,
+    /// Constant in a run; saved to check that the checkpoint fits the case.
+    pub radius: Vec<f64>,
+    pub pairs: Vec<ListedPair>,
+    pub pair_roll: Vec<Vec3>,
+    pub list_x_ref: Vec<Vec3>,
+    pub list_built: bool,
+    pub list_builds: u64,
+    pub wall_xi: Vec<Vec3>,
+    pub wall_touching: Vec<bool>,
+    pub wall_roll: Vec<Vec3>,
+    pub wall_near: Vec<(u32, u32)>,
+    pub damper_vel: Vec<Vec3>,
+    pub damper_force: Vec<Vec3>,
+    pub damper_rates_prev: Vec<[f64; 2]>,
+    pub damper_rates_next: Vec<[f64; 2]>,
+    pub tally: ContactTally,
+    pub pcell: Vec<u32>,
+    pub meshes: Vec<MeshSaved>,
+}
+
+/// The run-time state of one triangle-mesh wall (its geometry and motion
+/// come from the case).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MeshSaved {
+    pub now: Vec<[Vec3; 3]>,
+    pub built_at: Vec<[Vec3; 3]>,
+    pub near: Vec<MeshPair>,
+    pub load: MeshLoad,
+    pub time: f64,
+}
+
+/// Take the state of `dem`.
+pub fn capture(dem: &Dem) -> DemState {
+    let p = &dem.p;
+    DemState {
+        time: dem.time,
+        steps: dem.steps,
+        forces_ready: dem.forces_ready,
+        pos: p.pos.clone(),
+        vel: p.vel.clone(),
+        omega: p.omega.clone(),
+        force: p.force.clone(),
+        torque: p.torque.clone(),
+        radius: p.radius.clone(),
+        pairs: dem.list.pairs.clone(),
+        pair_roll: dem.list.roll.clone(),
+        list_x_ref: dem.list.x_ref.clone(),
+        list_built: dem.list.built,
+        list_builds: dem.list.builds,
+        wall_xi: dem.wall_history.xi.clone(),
+        wall_touching: dem.wall_history.touching.clone(),
+        wall_roll: dem.wall_history.roll.clone(),
+        wall_near: dem.wall_history.near.clone(),
+        damper_vel: dem.dampers.vel.clone(),
+        damper_force: dem.dampers.force.clone(),
+        damper_rates_prev: dem.dampers.rates.prev.clone(),
+        damper_rates_next: dem.dampers.rates.next.clone(),
+        tally: dem.tally,
+        pcell: dem.pcell.clone(),
+        meshes: dem
+            .meshes
+            .iter()
+            .map(|m| MeshSaved { now: m.now.clone(), built_at: m.built_at.clone(), near: m.near.clone(), load: m.load, time: m.time })
+            .collect(),
+    }
+}
+
+/// Put `s` into `dem`, which was built from the same case (same particle
+/// count and radii, same walls); refuses a state that does not fit.
+pub fn restore(dem: &mut Dem, s: DemState) -> Result<(), DemError> {
+    let n = dem.p.len();
+    let fits =
+        [s.pos.len(), s.vel.len(), s.omega.len(), s.force.len(), s.torque.len(), s.list_x_ref.len(), s.damper_vel.len(), s.damper_force.len(), s.pcell.len()]
+            .iter()
+            .all(|&l| l == n);
+    let meshes_fit = s.meshes.len() == dem.meshes.len() && s.meshes.iter().zip(&dem.meshes).all(|(a, b)| a.now.len() == b.now.len());
+    if !fits || !meshes_fit || s.radius != dem.p.radius || s.wall_xi.len() != dem.wall_history.xi.len() {
+        return Err(DemError::invalid("checkpoint", "the saved state does not fit this case (particle count, radii or walls differ)"));
+    }
+    let p = &mut dem.p;
+    (p.pos, p.vel, p.omega, p.force, p.torque) = (s.pos, s.vel, s.omega, s.force, s.torque);
+    dem.time = s.time;
+    dem.steps = s.steps;
+    dem.forces_ready = s.forces_ready;
+    dem.list.pairs = s.pairs;
+    dem.list.roll = s.pair_roll;
+    dem.list.x_ref = s.list_x_ref;
+    dem.list.built = s.list_built;
+    dem.list.builds = s.list_builds;
+    let w = &mut dem.wall_history;
+    (w.xi, w.touching, w.roll, w.near) = (s.wall_xi, s.wall_touching, s.wall_roll, s.wall_near);
+    dem.dampers.vel = s.damper_vel;
+    dem.dampers.force = s.damper_force;
+    dem.dampers.rates.prev = s.damper_rates_prev;
+    dem.dampers.rates.next = s.damper_rates_next;
+    dem.tally = s.tally;
+    dem.pcell = s.pcell;
+    for (m, x) in dem.meshes.iter_mut().zip(s.meshes) {
+        (m.now, m.built_at, m.near, m.load, m.time) = (x.now, x.built_at, x.near, x.load, x.time);
+    }
+    Ok(())
+}
+
+/// Writes or reads one value at a time, in one order for both directions.
+trait Io {
+    fn word(&mut self, w: &mut u64);
+    fn len(&mut self, n: usize) -> usize;
+    fn ok(&self) -> bool;
+}
+
+fn f64_(io: &mut dyn Io, x: &mut f64) {
+    let mut w = x.to_bits();
+    io.word(&mut w);
+    *x = f64::from_bits(w);
+}
+
+fn vec3s(io: &mut dyn Io, v: &mut Vec<Vec3>) {
+    let n = io.len(v.len());
+    v.resize(n, Vec3::zeros());
+    for x in v.iter_mut() {
+        for c in x.iter_mut() {
+            f64_(io, c);
+        }
+    }
+}
+
+fn f64s(io: &mut dyn Io, v: &mut Vec<f64>) {
+    let n = io.len(v.len());
+    v.resize(n, 0.0);
+    v.iter_mut().for_each(|x| f64_(io, x));
+}
+
+fn bools(io: &mut dyn Io, v: &mut Vec<bool>) {
+    let n = io.len(v.len());
+    v.resize(n, false);
+    for b in v.iter_mut() {
+        let mut w = *b as u64;
+        io.word(&mut w);
+        *b = w != 0;
+    }
+}
+
+fn u32s(io: &mut dyn Io, v: &mut Vec<u32>) {
+    let n = io.len(v.len());
+    v.resize(n, 0);
+    for x in v.iter_mut() {
+        let mut w = *x as u64;
+        io.word(&mut w);
+        *x = w as u32;
+    }
+}
+
+fn u64_(io: &mut dyn Io, x: &mut u64) {
+    io.word(x);
+}
+
+fn bool_(io: &mut dyn Io, b: &mut bool) {
+    let mut w = *b as u64;
+    io.word(&mut w);
+    *b = w != 0;
+}
+
+impl DemState {
+    /// Every field, in the byte order.
+    fn visit(&mut self, io: &mut dyn Io) {
+        f64_(io, &mut self.time);
+        u64_(io, &mut self.steps);
+        bool_(io, &mut self.forces_ready);
+        for v in [&mut self.pos, &mut self.vel, &mut self.omega, &mut self.force, &mut self.torque] {
+            vec3s(io, v);
+        }
+        f64s(io, &mut self.radius);
+        let n = io.len(self.pairs.len());
+        self.pairs.resize(n, ListedPair { a: 0, b: 0, xi: Vec3::zeros(), touching: false });
+        for p in self.pairs.iter_mut() {
+            let (mut a, mut b) = (p.a as u64, p.b as u64);
+            io.word(&mut a);
+            io.word(&mut b);
+            (p.a, p.b) = (a as u32, b as u32);
+            for c in p.xi.iter_mut() {
+                f64_(io, c);
+            }
+            bool_(io, &mut p.touching);
+        }
+        vec3s(io, &mut self.pair_roll);
+        vec3s(io, &mut self.list_x_ref);
+        bool_(io, &mut self.list_built);
+        u64_(io, &mut self.list_builds);
+        vec3s(io, &mut self.wall_xi);
+        bools(io, &mut self.wall_touching);
+        vec3s(io, &mut self.wall_roll);
+        let n = io.len(self.wall_near.len());
+        self.wall_near.resize(n, (0, 0));
+        for (a, b) in self.wall_near.iter_mut() {
+            let (mut x, mut y) = (*a as u64, *b as u64);
+            io.word(&mut x);
+            io.word(&mut y);
+            (*a, *b) = (x as u32, y as u32);
+        }
+        vec3s(io, &mut self.damper_vel);
+        vec3s(io, &mut self.damper_force);
+        for v in [&mut self.damper_rates_prev, &mut self.damper_rates_next] {
+            let n = io.len(v.len());
+            v.resize(n, [0.0; 2]);
+            for r in v.iter_mut() {
+                f64_(io, &mut r[0]);
+                f64_(io, &mut r[1]);
+            }
+        }
+        let t = &mut self.tally;
+        let (mut pairs, mut walls) = (t.pairs as u64, t.walls as u64);
+        io.word(&mut pairs);
+        io.word(&mut walls);
+        (t.pairs, t.walls) = (pairs as usize, walls as usize);
+        f64_(io, &mut t.max_ratio);
+        f64_(io, &mut t.sum_ratio);
+        u32s(io, &mut self.pcell);
+        let n = io.len(self.meshes.len());
+        self.meshes.resize(n, MeshSaved::default());
+        for m in self.meshes.iter_mut() {
+            for tris in [&mut m.now, &mut m.built_at] {
+                let n = io.len(tris.len());
+                tris.resize(n, [Vec3::zeros(); 3]);
+                tris.iter_mut().flatten().flat_map(|v| v.iter_mut()).for_each(|c| f64_(io, c));
+            }
+            let n = io.len(m.near.len());
+            m.near.resize(n, MeshPair { particle: 0, triangle: 0, xi: Vec3::zeros(), roll: Vec3::zeros(), touching: false });
+            for q in m.near.iter_mut() {
+                let (mut a, mut b) = (q.particle as u64, q.triangle as u64);
+                io.word(&mut a);
+                io.word(&mut b);
+                (q.particle, q.triangle) = (a as u32, b as u32);
+                q.xi.iter_mut().chain(q.roll.iter_mut()).for_each(|c| f64_(io, c));
+                bool_(io, &mut q.touching);
+            }
+            let l = &mut m.load;
+            l.force.iter_mut().chain(l.torque.iter_mut()).for_each(|c| f64_(io, c));
+            f64_(io, &mut l.power);
+            f64_(io, &mut m.time);
+        }
+    }
+
+    pub fn to_bytes(&self) -> Vec<u8> {
+        struct W(Vec<u8>);
+        impl Io for W {
+            fn word(&mut self, w: &mut u64) {
+                self.0.extend_from_slice(&w.to_le_bytes());
+            }
+            fn len(&mut self, n: usize) -> usize {
+                self.0.extend_from_slice(&(n as u64).to_le_bytes());
+                n
+            }
+            fn ok(&self) -> bool {
+                true
+            }
+        }
+        let mut w = W(MAGIC.to_le_bytes().to_vec());
+        self.clone().visit(&mut w);
+        w.0
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> Result<DemState, DemError> {
+        struct R<'a> {
+            b: &'a [u8],
+            at: usize,
+            short: bool,
+        }
+        impl R<'_> {
+            fn next(&mut self) -> u64 {
+                match self.b.get(self.at..self.at + 8) {
+                    Some(s) => {
+                        self.at += 8;
+                        u64::from_le_bytes(s.try_into().unwrap())
+                    }
+                    None => {
+                        self.short = true;
+                        0
+                    }
+                }
+            }
+        }
+        impl Io for R<'_> {
+            fn word(&mut self, w: &mut u64) {
+                *w = self.next();
+            }
+            fn len(&mut self, _: usize) -> usize {
+                let n = self.next() as usize;
+                // a length beyond the remaining bytes is a damaged file
+                if n > (self.b.len() - self.at.min(self.b.len())) / 8 {
+                    self.short = true;
+                    return 0;
+                }
+                n
+            }
+            fn ok(&self) -> bool {
+                !self.short
+            }
+        }
+        let bad = |why: &str| DemError::invalid("checkpoint", why);
+        let mut r = R { b: bytes, at: 0, short: false };
+        if r.next() != MAGIC {
+            return Err(bad("not a DEM checkpoint of this format"));
+        }
+        let mut s = DemState::default();
+        s.visit(&mut r);
+        if !r.ok() || r.at != bytes.len() {
+            return Err(bad("the DEM checkpoint is cut short or has trailing bytes"));
+        }
+        Ok(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::validation::common::bed;
+
+    /// A state taken mid-run, through bytes, into a fresh solver: the two
+    /// continue bit for bit (this fails when a solver field is not saved).
+    #[test]
+    fn a_restored_solver_continues_bit_for_bit() {
+        let mut a = bed(120, 2e-5, 1e7, 3);
+        for _ in 0..2500 {
+            a.step(None).unwrap();
+        }
+        let bytes = capture(&a).to_bytes();
+        let mut b = bed(120, 2e-5, 1e7, 3);
+        restore(&mut b, DemState::from_bytes(&bytes).unwrap()).unwrap();
+        for _ in 0..2500 {
+            a.step(None).unwrap();
+            b.step(None).unwrap();
+        }
+        assert!(a.stats().n_contacts > 0, "the test must exercise contacts");
+        assert_eq!(capture(&a), capture(&b));
+        assert!(DemState::from_bytes(&bytes[..bytes.len() - 8]).is_err());
+    }
+
+    /// The same with a moving triangle-mesh floor under the bed: its pose,
+    /// clock, near list and load are state too.
+    #[test]
+    fn a_restored_solver_with_a_moving_mesh_continues_bit_for_bit() {
+        use crate::geometry::{MeshMotion, TriangleMesh};
+        use crate::validation::common::{bed_parts, BOX_XY, BOX_Z};
+        let make = || {
+            let (p, mut prm) = bed_parts(60, 2e-5, 1e7, BOX_XY, BOX_Z, 5);
+            let (lo, hi) = (-0.002, BOX_XY + 0.002);
+            let floor = vec![
+                [Vec3::new(lo, lo, 0.0), Vec3::new(hi, lo, 0.0), Vec3::new(hi, hi, 0.0)],
+                [Vec3::new(lo, lo, 0.0), Vec3::new(hi, hi, 0.0), Vec3::new(lo, hi, 0.0)],
+            ];
+            let motion = MeshMotion { velocity: Vec3::new(0.0, 0.0, 0.002), ..MeshMotion::FIXED };
+            prm.meshes = vec![TriangleMesh { triangles: floor, motion }];
+            Dem::new(prm, p, None).unwrap()
+        };
+        let mut a = make();
+        for _ in 0..2500 {
+            a.step(None).unwrap();
+        }
+        let bytes = capture(&a).to_bytes();
+        let mut b = make();
+        restore(&mut b, DemState::from_bytes(&bytes).unwrap()).unwrap();
+        for _ in 0..2500 {
+            a.step(None).unwrap();
+            b.step(None).unwrap();
+        }
+        assert!(a.mesh_loads()[0].force.z < 0.0, "the test must exercise mesh contacts");
+        assert_eq!(capture(&a), capture(&b));
+    }
+}

@@ -1,0 +1,201 @@
+//! OpenFOAM as the gas node (issue 4), through the real coupler: the
+//! built-in gas node and `openfoam-node` (augurFoam through files) on the
+//! same case, and the failure of the OpenFOAM process mid-run.
+//!
+//! OpenFOAM is installed and augurFoam built by scripts/openfoam-setup when
+//! absent, so CI runs these. Until the case key `gas.solver = "openfoam"`
+//! selects it, `openfoam-node` is put in the gas role with a bin folder whose
+//! `gas-node` is a link to it (the coupler takes node binaries from
+//! AUGUR_BIN_DIR).
+
+use augur_tests::{bin_dir, process_alive, read_json, wait_with_watchdog, RunOutput};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+/// OpenFOAM and augurFoam present (installing them once if not).
+fn ensure_openfoam() {
+    static DONE: OnceLock<()> = OnceLock::new();
+    DONE.get_or_init(|| {
+        let on_path = |b: &str| std::env::var_os("PATH").is_some_and(|ps| std::env::split_paths(&ps).any(|d| d.join(b).is_file()));
+        if !on_path("blockMesh") || coupler::openfoam::find_app().is_err() {
+            let setup = augur_tests::repo().join("scripts/openfoam-setup");
+            let st = Command::new(&setup).status().expect("run scripts/openfoam-setup");
+            assert!(st.success(), "scripts/openfoam-setup failed ({st})");
+        }
+    });
+}
+
+/// A bin folder where `gas-node` is `openfoam-node`.
+fn openfoam_bin(dir: &Path) -> PathBuf {
+    let real = bin_dir();
+    assert!(real.join("openfoam-node").is_file(), "openfoam-node missing in {}: cargo build --release", real.display());
+    let d = dir.join("openfoam-bin");
+    std::fs::create_dir_all(&d).unwrap();
+    for (name, target) in [("gas-node", "openfoam-node"), ("dem-node", "dem-node"), ("coupler", "coupler")] {
+        std::os::unix::fs::symlink(real.join(target), d.join(name)).unwrap();
+    }
+    d
+}
+
+fn run(case: &Path, out: &Path, bins: &Path, limit: Duration) -> RunOutput {
+    let child = Command::new(bin_dir().join("coupler"))
+        .args([std::ffi::OsStr::new("run"), case.as_os_str(), "--out".as_ref(), out.as_os_str(), "--quiet".as_ref()])
+        .env("AUGUR_BIN_DIR", bins)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start coupler");
+    wait_with_watchdog(child, limit)
+}
+
+/// Column `name` of gas_final.csv.
+fn column(out: &Path, name: &str) -> Vec<f64> {
+    let text = std::fs::read_to_string(out.join("gas_final.csv")).unwrap_or_else(|e| panic!("{}: {e}", out.display()));
+    let mut lines = text.lines();
+    let k = lines.next().unwrap().split(',').position(|h| h == name).expect("column");
+    lines.map(|l| l.split(',').nth(k).unwrap().parse().unwrap()).collect()
+}
+
+/// Plane channel between walls at y = 0 and H, periodic in x, driven by a
+/// body force G: both gas nodes must reach the same profile (issue 4: within
+/// 1 % relative L2), and it must be Poiseuille's u = G y (H − y) / (2 μ)
+/// within 1 %. Seen: 5.7e-9 between the nodes, 0.34 % from the formula.
+#[test]
+fn channel_flow_agrees_between_builtin_and_openfoam_gas_nodes() {
+    ensure_openfoam();
+    let dir = tempfile::tempdir().unwrap();
+    let (g, mu, h) = (1.0, 0.1, 0.1);
+    let case = dir.path().join("channel.toml");
+    std::fs::write(
+        &case,
+        format!(
+            r#"[case]
+name = "channel-openfoam"
+[run]
+end_time = 1.0
+coupling_interval = 0.005
+gravity = [0.0, 0.0, 0.0]
+snapshot_every = 0
+[coupling.grid]
+origin = [0.0, 0.0, 0.0]
+spacing = [0.02, {dy}, 0.02]
+cells = [2, 20, 1]
+[gas]
+density = 1.0
+viscosity = {mu}
+body_force = [{g}, 0.0, 0.0]
+pressure_tolerance = 1e-10
+[gas.boundaries]
+xmin = {{ type = "periodic" }}
+xmax = {{ type = "periodic" }}
+ymin = {{ type = "wall" }}
+ymax = {{ type = "wall" }}
+zmin = {{ type = "slip" }}
+zmax = {{ type = "slip" }}
+"#,
+            dy = h / 20.0
+        ),
+    )
+    .unwrap();
+    let (ob, oo) = (dir.path().join("builtin"), dir.path().join("openfoam"));
+    let r = run(&case, &ob, &bin_dir(), Duration::from_secs(120));
+    assert_eq!(r.code(), 0, "built-in gas node: {}", r.stderr);
+    let r = run(&case, &oo, &openfoam_bin(dir.path()), Duration::from_secs(300));
+    assert_eq!(r.code(), 0, "openfoam-node: {}", r.stderr);
+    let (ub, uo, y) = (column(&ob, "u"), column(&oo, "u"), column(&oo, "y"));
+    let l2 = |a: &[f64], b: &[f64]| (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / b.iter().map(|x| x * x).sum::<f64>()).sqrt();
+    let exact: Vec<f64> = y.iter().map(|y| g * y * (h - y) / (2.0 * mu)).collect();
+    let (d, e) = (l2(&ub, &uo), l2(&uo, &exact));
+    eprintln!("channel: built-in vs OpenFOAM rel. L2 {d:.2e}; OpenFOAM vs Poiseuille {e:.2e}");
+    assert!(d < 0.01, "the gas nodes differ by {d} (relative L2)");
+    assert!(e < 0.01, "OpenFOAM's profile is {e} from Poiseuille's (relative L2)");
+    let s = read_json(&oo.join("summary.json"));
+    assert!(s["wall_time_s"]["stepping"].as_f64().unwrap() > 0.0);
+}
+
+/// The pids of the children of `pid` (Linux /proc).
+fn children(pid: i64) -> Vec<i64> {
+    std::fs::read_to_string(format!("/proc/{pid}/task/{pid}/children")).unwrap_or_default().split_whitespace().filter_map(|p| p.parse().ok()).collect()
+}
+
+/// Killing augurFoam mid-run: the coupler exits non-zero soon (well inside
+/// the step timeout) with a message naming augurFoam, and no process of the
+/// run remains.
+#[test]
+fn killing_augurfoam_mid_run_fails_the_run_naming_it() {
+    ensure_openfoam();
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path().join("cavity.toml");
+    std::fs::write(
+        &case,
+        r#"[case]
+name = "cavity-openfoam-kill"
+[run]
+end_time = 100.0
+coupling_interval = 0.01
+gravity = [0.0, 0.0, 0.0]
+snapshot_every = 0
+step_timeout = 20.0
+[coupling.grid]
+origin = [0.0, 0.0, 0.0]
+spacing = [0.03125, 0.03125, 0.03125]
+cells = [32, 32, 1]
+[gas]
+density = 1.0
+viscosity = 0.01
+[gas.boundaries]
+xmin = { type = "wall" }
+xmax = { type = "wall" }
+ymin = { type = "wall" }
+ymax = { type = "moving-wall", velocity = [1.0, 0.0, 0.0] }
+zmin = { type = "slip" }
+zmax = { type = "slip" }
+"#,
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let bins = openfoam_bin(dir.path());
+    let child = Command::new(bin_dir().join("coupler"))
+        .args([std::ffi::OsStr::new("run"), case.as_os_str(), "--out".as_ref(), out.as_os_str(), "--quiet".as_ref()])
+        .env("AUGUR_BIN_DIR", &bins)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start coupler");
+    // Wait until augurFoam runs steps (a few time folders written).
+    let t0 = Instant::now();
+    let (mut node, mut foam) = (0i64, 0i64);
+    while t0.elapsed() < Duration::from_secs(60) {
+        if let Ok(t) = std::fs::read_to_string(out.join("run.json")) {
+            if let Ok(v) = serde_json::from_str::<serde_json::Value>(&t) {
+                node = v["nodes"]["gas-node"].as_i64().unwrap_or(0);
+            }
+        }
+        if node > 0 {
+            foam = children(node).into_iter().next().unwrap_or(0);
+        }
+        let stepping = std::fs::read_dir(out.join("openfoam")).map(|d| d.flatten().filter(|e| e.file_name().to_string_lossy().starts_with("0.")).count() >= 2).unwrap_or(false);
+        if foam > 0 && stepping {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert!(foam > 0, "augurFoam never started stepping (openfoam-node pid {node})");
+    // SAFETY: kill(2) of a process this test's run started.
+    assert_eq!(unsafe { libc::kill(foam as i32, libc::SIGKILL) }, 0);
+    let killed = Instant::now();
+    let r = wait_with_watchdog(child, Duration::from_secs(60));
+    let took = killed.elapsed();
+    assert_ne!(r.code(), 0, "the run must fail: {}", r.stderr);
+    assert!(took < Duration::from_secs(20), "the coupler took {took:?} to notice (step timeout 20 s)");
+    let log = std::fs::read_to_string(out.join("gas-node.log")).unwrap_or_default();
+    assert!(r.stderr.contains("augurFoam") || log.contains("augurFoam"), "no message names augurFoam:\n{}\n{log}", r.stderr);
+    assert!(r.stderr.contains("augurFoam"), "the coupler's message must name augurFoam:\n{}", r.stderr);
+    std::thread::sleep(Duration::from_millis(200));
+    assert!(!process_alive(node), "openfoam-node {node} still runs");
+    assert!(!process_alive(foam), "augurFoam {foam} still runs");
+}
