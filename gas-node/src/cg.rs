@@ -33,6 +33,11 @@ pub(crate) struct CgWorkspace {
     pub mg: Option<Multigrid>,
     /// Active (gas) cells: the singular projection works on these only.
     pub active: Option<Vec<bool>>,
+    /// Also stop once the residual has fallen by this factor from its value
+    /// at the start of the solve (0: off). OpenFOAM's `relTol`: a loose
+    /// first PISO corrector costs little accuracy because the last one is
+    /// solved to the full tolerance.
+    pub relative_stop: f64,
 }
 
 impl CgWorkspace {
@@ -46,6 +51,7 @@ impl CgWorkspace {
             factors: Factors::new(n),
             mg: None,
             active: None,
+            relative_stop: 0.0,
         }
     }
 }
@@ -135,6 +141,7 @@ pub(crate) fn solve(
         factors,
         mg,
         active,
+        relative_stop,
     } = ws;
     match (prec, mg.as_mut()) {
         (Preconditioner::Multigrid, Some(m)) => m.update(a),
@@ -152,6 +159,7 @@ pub(crate) fn solve(
     }
     let norm_b = norm_b.max(reference);
     let mut res = dot(r, r).sqrt() / norm_b;
+    let tol = tol.max(*relative_stop * res);
     let mut it = 0;
     if res > tol {
         apply_preconditioner(a, prec, factors, mg, r, z);
@@ -231,12 +239,18 @@ pub(crate) fn solve_multigrid(
     mg.update(a);
     let mut it = 0;
     let mut res;
+    let mut tol = tol;
+    let mut first = true;
     loop {
         a.apply(x, &mut ws.q);
         for c in 0..b.len() {
             ws.r[c] = b[c] - ws.q[c];
         }
         res = dot(&ws.r, &ws.r).sqrt() / norm_b;
+        if first {
+            tol = tol.max(ws.relative_stop * res);
+            first = false;
+        }
         if res <= tol || it >= max_iter || !res.is_finite() {
             break;
         }

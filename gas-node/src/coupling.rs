@@ -85,7 +85,7 @@ impl GasSolver {
         report: &mut StepReport,
     ) -> Result<(), GasError> {
         let singular = !self.topo.has_dirichlet;
-        for _ in 0..correctors {
+        for corrector in 0..correctors {
             for d in 0..3 {
                 self.mom[d].h_over_ap(d, &self.topo, &self.flow.u[d]);
             }
@@ -111,6 +111,7 @@ impl GasSolver {
                 self.precond,
                 report,
                 "pressure",
+                corrector + 1 == correctors,
             )?;
             self.pres
                 .correct(&self.topo, &mut self.flow, uhat, &self.p, &self.p_out_rel);
@@ -191,6 +192,7 @@ impl GasSolver {
                 self.precond,
                 &mut report,
                 "pressure correction",
+                true,
             )?;
             self.pres
                 .correct(&self.topo, &mut self.flow, ustar, &self.p_corr, &zero);

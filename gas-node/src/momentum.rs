@@ -206,7 +206,7 @@ impl MomentumSystem {
     }
 
     /// Solves the predictor `a_P u = Σ a_nb u_nb + b0 − g Δp` by symmetric
-    /// Gauss–Seidel sweeps until the L2 residual falls below `tol` times the
+    /// Gauss–Seidel sweeps (the last one may be a forward half-sweep) until the L2 residual falls below `tol` times the
     /// norm of the right-hand side (or `max_sweeps`). Diagonal dominance
     /// (a_P > Σ a_nb) guarantees convergence. Returns (sweeps, relative residual).
     #[allow(clippy::too_many_arguments)]
@@ -230,12 +230,14 @@ impl MomentumSystem {
         let norm_b = norm_b.sqrt();
         let mut rel = 0.0;
         for sweep in 1..=max_sweeps {
+            // Forward sweep; the residuals it sees before each update
+            // measure convergence. Once they are below the tolerance the
+            // state after this sweep is better still: the backward sweep of
+            // the symmetric pair is then skipped (near steady state a step
+            // costs one sweep).
             let mut r2 = 0.0;
             for &f in st.unknowns.iter() {
                 r2 += self.relax(f, &st.nb_self[f], u).powi(2);
-            }
-            for &f in st.unknowns.iter().rev() {
-                self.relax(f, &st.nb_self[f], u);
             }
             rel = if norm_b > 0.0 {
                 r2.sqrt() / norm_b
@@ -244,6 +246,9 @@ impl MomentumSystem {
             };
             if rel <= tol || r2 == 0.0 {
                 return (sweep, rel);
+            }
+            for &f in st.unknowns.iter().rev() {
+                self.relax(f, &st.nb_self[f], u);
             }
         }
         (max_sweeps, rel)

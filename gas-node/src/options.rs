@@ -98,4 +98,9 @@ pub struct GasOptions {
     /// Cell widths per axis for a stretched grid (`None`: the grid's uniform
     /// spacing).
     pub widths: Option<[Vec<f64>; 3]>,
+    /// PISO: the pressure solves before the last corrector may stop once
+    /// their residual has fallen by this factor (OpenFOAM's `relTol`; 0 =
+    /// every solve to `pressure_tolerance`). The last corrector always
+    /// solves to `pressure_tolerance`, so continuity holds at the end.
+    pub pressure_relative_tolerance: f64,
 }

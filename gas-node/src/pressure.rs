@@ -59,7 +59,9 @@ impl PressureSystem {
         precond: crate::cg::Preconditioner,
         report: &mut crate::solver::StepReport,
         what: &'static str,
+        final_solve: bool,
     ) -> Result<(), GasError> {
+        self.ws.relative_stop = if final_solve { 0.0 } else { params.options.pressure_relative_tolerance };
         let t0 = std::time::Instant::now();
         let out = if params.options.pressure_solver == crate::options::PressureSolver::Mg {
             crate::cg::solve_multigrid(

@@ -276,6 +276,12 @@ fn validate(p: &GasParams) -> Result<(), GasError> {
     boundary::validate(&p.boundaries)?;
     require_positive(p.pressure_tolerance, "pressure_tolerance")?;
     require_positive(p.momentum_tolerance, "momentum_tolerance")?;
+    let rel = p.options.pressure_relative_tolerance;
+    if !(0.0..1.0).contains(&rel) {
+        return Err(GasError::bad(format!(
+            "pressure_relative_tolerance must be in [0, 1), got {rel}"
+        )));
+    }
     if p.pressure_max_iter == 0 {
         return Err(GasError::bad("pressure_max_iter must be ≥ 1"));
     }

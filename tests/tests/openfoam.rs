@@ -103,8 +103,15 @@ zmax = {{ type = "slip" }}
     let (ob, oo) = (dir.path().join("builtin"), dir.path().join("openfoam"));
     let r = run(&case, &ob, &bin_dir(), Duration::from_secs(120));
     assert_eq!(r.code(), 0, "built-in gas node: {}", r.stderr);
-    let r = run(&case, &oo, &openfoam_bin(dir.path()), Duration::from_secs(300));
+    // The same case with `gas.solver = "openfoam"`: the coupler starts
+    // openfoam-node in the gas role by itself.
+    let case_of = dir.path().join("channel-openfoam.toml");
+    let text = std::fs::read_to_string(&case).unwrap();
+    assert!(text.contains("[gas]\n"));
+    std::fs::write(&case_of, text.replacen("[gas]\n", "[gas]\nsolver = \"openfoam\"\n", 1)).unwrap();
+    let r = run(&case_of, &oo, &bin_dir(), Duration::from_secs(300));
     assert_eq!(r.code(), 0, "openfoam-node: {}", r.stderr);
+    assert!(std::fs::read_to_string(oo.join("gas-node.log")).unwrap_or_default().len() > 0);
     let (ub, uo, y) = (column(&ob, "u"), column(&oo, "u"), column(&oo, "y"));
     let l2 = |a: &[f64], b: &[f64]| (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / b.iter().map(|x| x * x).sum::<f64>()).sqrt();
     let exact: Vec<f64> = y.iter().map(|y| g * y * (h - y) / (2.0 * mu)).collect();

@@ -116,6 +116,9 @@ pub struct Coupling {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GasSolverKind {
     Builtin,
+    /// OpenFOAM through file exchange: `openfoam-node` drives the project's
+    /// augurFoam application (`gas-node/openfoam/`).
+    OpenFoam,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -245,6 +248,7 @@ pub struct Gas {
     pub pressure_tolerance: f64,
     pub pressure_max_iter: usize,
     pub momentum_tolerance: f64,
+    pub pressure_relative_tolerance: f64,
     pub convection: Convection,
     pub time_scheme: TimeScheme,
     pub pressure_solver: PressureSolver,

@@ -78,6 +78,9 @@ pub struct RawGas {
     pub momentum_tolerance: Option<f64>,
     /// simplec: outer iterations per step and their momentum tolerance.
     pub simplec_max_outer: Option<i64>,
+    /// PISO: relative residual drop at which the pressure solves before the
+    /// last corrector may stop (OpenFOAM's relTol; 0 = off).
+    pub pressure_relative_tolerance: Option<f64>,
     pub simplec_tolerance: Option<f64>,
     pub convection: Option<String>,
     pub time_scheme: Option<String>,

@@ -9,7 +9,10 @@ use super::validate::finite;
 use std::path::Path;
 
 pub(super) fn gas(g: RawGas, case_dir: &Path, e: &mut Errors) -> Gas {
-    e.choice(g.solver.as_deref(), "gas.solver", &["builtin"], Some("builtin"));
+    let solver = match e.choice(g.solver.as_deref(), "gas.solver", &["builtin", "openfoam"], Some("builtin")) {
+        "openfoam" => GasSolverKind::OpenFoam,
+        _ => GasSolverKind::Builtin,
+    };
     let algo = e.choice(g.algorithm.as_deref(), "gas.algorithm", &["piso", "simplec"], Some("piso"));
     let n = g.piso_correctors.unwrap_or(2);
     if !(1..=10).contains(&n) {
@@ -60,13 +63,14 @@ pub(super) fn gas(g: RawGas, case_dir: &Path, e: &mut Errors) -> Gas {
     let faces = [b.xmin, b.xmax, b.ymin, b.ymax, b.zmin, b.zmax];
     let boundaries: [Boundary; 6] = std::array::from_fn(|i| boundary(faces[i].as_ref(), FACE_NAMES[i], e));
     Gas {
-        solver: GasSolverKind::Builtin,
+        solver,
         density: e.positive(g.density, "gas.density", "kg/m³"),
         viscosity: e.positive(g.viscosity, "gas.viscosity", "Pa s (dynamic viscosity)"),
         algorithm,
         pressure_tolerance: e.in_range(g.pressure_tolerance, "gas.pressure_tolerance", 1e-15, 1e-2, Some(1e-8)),
         pressure_max_iter: max_iter.max(1) as usize,
         momentum_tolerance: e.in_range(g.momentum_tolerance, "gas.momentum_tolerance", 1e-15, 1e-2, Some(1e-8)),
+        pressure_relative_tolerance: e.in_range(g.pressure_relative_tolerance, "gas.pressure_relative_tolerance", 0.0, 0.99, Some(0.0)),
         convection,
         time_scheme,
         pressure_solver,

@@ -40,10 +40,21 @@ pub fn binary(role: Role) -> PathBuf {
     bin_dir().join(role.name())
 }
 
+/// The executable that plays `role` for `case`: the gas role is
+/// `openfoam-node` when the case says `gas.solver = "openfoam"` (the DEM node
+/// cannot tell the difference: both speak the same protocol).
+pub fn binary_for(role: Role, case: &crate::case::Case) -> PathBuf {
+    match (role, case.gas.as_ref().map(|g| g.solver)) {
+        (Role::Gas, Some(crate::case::GasSolverKind::OpenFoam)) => bin_dir().join("openfoam-node"),
+        _ => binary(role),
+    }
+}
+
 impl Children {
-    /// Start `role` with `args`, stdout and stderr appended to `<out>/<role>.log`.
-    pub fn spawn(&mut self, role: Role, args: &[String], out: &Path) -> std::io::Result<()> {
-        let exe = binary(role);
+    /// Start `role` as `exe` with `args`, stdout and stderr appended to
+    /// `<out>/<role>.log` (see [`binary_for`]).
+    pub fn spawn_exe(&mut self, role: Role, exe: &Path, args: &[String], out: &Path) -> std::io::Result<()> {
+        let exe = exe.to_path_buf();
         if !exe.is_file() {
             return Err(std::io::Error::new(
                 std::io::ErrorKind::NotFound,

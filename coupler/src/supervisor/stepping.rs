@@ -3,7 +3,7 @@
 //! gas first, DEM second, each acknowledged before the other moves; between
 //! steps the checkpoints, and with `--pause` the prompt.
 
-use super::children::{binary, Children};
+use super::children::{binary_for, Children};
 use super::pause::{Next, Pause};
 use super::progress::Progress;
 use super::report;
@@ -116,7 +116,7 @@ fn drive_inner(
     for &r in &roles {
         if opts.external == Some(r) {
             kids.expect_external(r);
-            let cmd: Vec<String> = std::iter::once(binary(r).display().to_string()).chain(args.iter().map(|a| shell_quote(a))).collect();
+            let cmd: Vec<String> = std::iter::once(binary_for(r, case).display().to_string()).chain(args.iter().map(|a| shell_quote(a))).collect();
             eprintln!(
                 "waiting up to {} s for {r}, started by hand (e.g. under a debugger):\n  AUGUR_EXTERNAL=1 {}\n(AUGUR_EXTERNAL=1 makes it watch this coupler by pid; it is not our child)",
                 EXTERNAL_WAIT.as_secs(),
@@ -124,7 +124,7 @@ fn drive_inner(
             );
             continue;
         }
-        kids.spawn(r, &args, out).map_err(|source| RunError::Spawn { role: r, source })?;
+        kids.spawn_exe(r, &binary_for(r, case), &args, out).map_err(|source| RunError::Spawn { role: r, source })?;
         tracing::info!(node = %r, pid = kids.pid(r), "started");
     }
     write_run_json(&kids, &roles, run, out)?;

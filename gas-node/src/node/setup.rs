@@ -77,6 +77,7 @@ pub fn params(case: &Case) -> Result<GasParams> {
             case::GasModel::B => Formulation::ModelB,
         },
         body_force: gas.body_force,
+        pressure_relative_tolerance: gas.pressure_relative_tolerance,
         blocked,
         widths,
     };
