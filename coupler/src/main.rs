@@ -44,6 +44,10 @@ enum Cmd {
         /// Continue from a checkpoint folder (<out>/checkpoints/step_NNNNNN) of this case.
         #[arg(long, value_name = "DIR")]
         restart: Option<PathBuf>,
+        /// Which gas node plays the gas role (overrides [gas] solver): the
+        /// built-in one, or OpenFOAM through file exchange.
+        #[arg(long, value_parser = ["builtin", "openfoam"])]
+        gas: Option<String>,
     },
     /// Check a case file and print what it would run, without starting anything.
     Check { case: PathBuf },
@@ -62,7 +66,8 @@ fn main() {
         Ok(cli) => {
             init_logging();
             match cli.cmd {
-                Cmd::Run { case, out, quiet, record, pause, external, checkpoint_every, restart } => match supervisor::run(&supervisor::RunOptions {
+                Cmd::Run { case, out, quiet, record, pause, external, checkpoint_every, restart, gas } => match supervisor::run(&supervisor::RunOptions {
+                    gas: gas.map(|g| if g == "openfoam" { coupler::case::GasSolverKind::OpenFoam } else { coupler::case::GasSolverKind::Builtin }),
                     case_path: case,
                     out_dir: out,
                     progress: !quiet,

@@ -32,12 +32,14 @@ pub struct RunOptions {
     pub checkpoint_every: Option<u64>,
     /// Continue from this checkpoint folder (`<out>/checkpoints/step_NNNNNN`).
     pub restart: Option<PathBuf>,
+    /// `--gas`: which gas node plays the gas role (overrides `[gas] solver`).
+    pub gas: Option<crate::case::GasSolverKind>,
 }
 
 impl RunOptions {
     /// A plain run of `case_path`: no recording, pausing, external node or restart.
     pub fn new(case_path: PathBuf) -> Self {
-        Self { case_path, out_dir: None, progress: false, record: false, pause: false, external: None, checkpoint_every: None, restart: None }
+        Self { case_path, out_dir: None, progress: false, record: false, pause: false, external: None, checkpoint_every: None, restart: None, gas: None }
     }
 }
 
@@ -117,7 +119,13 @@ pub fn handshake(case: &Case, run_id: &str) -> Handshake {
 
 /// `coupler run`: everything from the case file to `summary.json`.
 pub fn run(opts: &RunOptions) -> Result<Outcome, RunError> {
-    let case = case::load(&opts.case_path)?;
+    let mut case = case::load(&opts.case_path)?;
+    if let Some(kind) = opts.gas {
+        match case.gas.as_mut() {
+            Some(g) => g.solver = kind,
+            None => return Err(RunError::Other(format!("--gas: case {} has no [gas] section (DEM only)", case.name))),
+        }
+    }
     let out_dir = opts.out_dir.clone().unwrap_or_else(|| PathBuf::from("out").join(&case.name));
     std::fs::create_dir_all(&out_dir).map_err(|source| RunError::Io { what: format!("cannot create output folder {}", out_dir.display()), source })?;
     let out_dir = out_dir.canonicalize().map_err(|source| RunError::Io { what: format!("output folder {}", out_dir.display()), source })?;
