@@ -27,6 +27,12 @@ const COARSE_SCALE: f64 = 0.6;
 const COARSEST: usize = 64;
 /// Symmetric Gauss–Seidel sweeps on the coarsest level.
 const COARSEST_SWEEPS: usize = 40;
+/// Gauss–Seidel sweeps before (forward) and after (backward) each coarse
+/// correction. Two sweeps flatten the iteration count (MG-CG 6, 7, 7 at
+/// 12³, 24³, 48³ instead of 10, 11, 12) but cost more per step at every size
+/// measured (3D cavity: 0.55 vs 0.34 µs per cell at 1e4 cells, 1.19 vs 1.12
+/// at 1e6, `scripts/pressure-scaling`), so one it is.
+const SMOOTH: usize = 1;
 
 struct Level {
     a: StencilMatrix,
@@ -177,7 +183,9 @@ impl Multigrid {
             }
             return;
         }
-        gauss_seidel(a, b, x, false);
+        for _ in 0..SMOOTH {
+            gauss_seidel(a, b, x, false);
+        }
         residual(a, b, x, &mut self.fine_r);
         restrict(
             &self.fine_r,
@@ -187,7 +195,9 @@ impl Multigrid {
         );
         vcycle(&mut self.levels, 0);
         prolong(&self.levels[0].x, &self.fine_parent, &self.fine_active, x);
-        gauss_seidel(a, b, x, true);
+        for _ in 0..SMOOTH {
+            gauss_seidel(a, b, x, true);
+        }
     }
 }
 
@@ -201,13 +211,17 @@ fn vcycle(levels: &mut [Level], l: usize) {
         }
         return;
     }
-    gauss_seidel(&cur.a, &cur.b, &mut cur.x, false);
+    for _ in 0..SMOOTH {
+        gauss_seidel(&cur.a, &cur.b, &mut cur.x, false);
+    }
     residual(&cur.a, &cur.b, &cur.x, &mut cur.r);
     restrict(&cur.r, &cur.parent, &cur.active, &mut rest[0].b);
     vcycle(levels, l + 1);
     let (cur, rest) = levels[l..].split_first_mut().expect("level exists");
     prolong(&rest[0].x, &cur.parent, &cur.active, &mut cur.x);
-    gauss_seidel(&cur.a, &cur.b, &mut cur.x, true);
+    for _ in 0..SMOOTH {
+        gauss_seidel(&cur.a, &cur.b, &mut cur.x, true);
+    }
 }
 
 /// A_c = ω Pᵀ A P over the active fine cells (inactive ones are identity rows
