@@ -101,6 +101,20 @@ fn remove_mean(x: &mut [f64], active: Option<&[bool]>) {
     }
 }
 
+/// Shared start of both solvers: the all-Neumann projection of `b` and its
+/// norm; `None` (with x = 0, the zero-mean solution) for a homogeneous system.
+fn prepare(b: &mut [f64], x: &mut [f64], singular: bool, ws: &CgWorkspace) -> Option<f64> {
+    if singular {
+        remove_mean(b, ws.active.as_deref());
+    }
+    let norm_b = dot(b, b).sqrt();
+    if norm_b == 0.0 {
+        x.fill(0.0);
+        return None;
+    }
+    Some(norm_b)
+}
+
 /// Solves `A x = b` from the initial guess in `x` until `‖b − A x‖ ≤ tol R`,
 /// `R = max(‖b‖, reference)`: `reference` is the norm of the gross terms that
 /// make up `b` (pass 0 to use ‖b‖ alone), so that a right-hand side whose
@@ -121,18 +135,12 @@ pub(crate) fn solve(
     ws: &mut CgWorkspace,
     what: &'static str,
 ) -> Result<CgOutcome, GasError> {
-    if singular {
-        remove_mean(b, ws.active.as_deref());
-    }
-    let norm_b = dot(b, b).sqrt();
-    if norm_b == 0.0 {
-        // Homogeneous system: zero is the (zero-mean) solution.
-        x.fill(0.0);
+    let Some(norm_b) = prepare(b, x, singular, ws) else {
         return Ok(CgOutcome {
             iterations: 0,
             residual: 0.0,
         });
-    }
+    };
     let CgWorkspace {
         r,
         z,
@@ -221,17 +229,12 @@ pub(crate) fn solve_multigrid(
     ws: &mut CgWorkspace,
     what: &'static str,
 ) -> Result<CgOutcome, GasError> {
-    if singular {
-        remove_mean(b, ws.active.as_deref());
-    }
-    let norm_b = dot(b, b).sqrt();
-    if norm_b == 0.0 {
-        x.fill(0.0);
+    let Some(norm_b) = prepare(b, x, singular, ws) else {
         return Ok(CgOutcome {
             iterations: 0,
             residual: 0.0,
         });
-    }
+    };
     let norm_b = norm_b.max(reference);
     let Some(mg) = ws.mg.as_mut() else {
         return Err(GasError::bad("multigrid solve without a hierarchy"));

@@ -178,6 +178,9 @@ impl Flow {
         dt: f64,
         vel: [&[f64]; 3],
     ) -> bool {
+        if !topo.sides.contains(&SideKind::Outflow) {
+            return false; // the common case: no scan of the faces
+        }
         let g = &topo.grid;
         let (mut out_sum, mut other, mut any) = (0.0, 0.0, false);
         for d in 0..3 {
