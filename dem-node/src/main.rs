@@ -6,7 +6,7 @@ use coupler::case::{self, Case, DragLaw as CaseDrag, Insert};
 use coupler::node::{self, NodeBehaviour};
 use coupler::output::{write_particles_vtu, FieldData, PvdCollection};
 use coupler::protocol::fields::{pack_dem, GasFields, DEM_TO_GAS_PER_CELL};
-use coupler::protocol::{Handshake, Role, PROTOCOL_VERSION};
+use coupler::protocol::{Handshake, Role};
 use dem_node::{fill_box_lattice, ContactPair, CouplingGrid, Dem, DemParams, DragLaw, FluidProps, GasFrozen, Material, NormalModel, ParticleFields, Particles, PlaneWall, RollingModel, Vec3};
 use std::path::PathBuf;
 
@@ -154,9 +154,7 @@ struct DemNode {
 
 impl NodeBehaviour for DemNode {
     fn accept(&mut self, hs: &Handshake) -> Result<(), String> {
-        if hs.protocol_version != PROTOCOL_VERSION {
-            return Err(format!("protocol version {} from the coupler, this dem-node speaks {PROTOCOL_VERSION}", hs.protocol_version));
-        }
+        hs.check_version("dem-node")?;
         let mine = self.case.coupling.as_ref().map(|c| c.grid.to_spec());
         if hs.grid != mine || hs.substeps != self.case.dem.substeps || hs.steps != self.case.run.steps {
             return Err("the coupler's handshake disagrees with this node's reading of the case file (grid, sub-steps or steps)".into());

@@ -4,11 +4,10 @@
 use anyhow::{Context, Result};
 use coupler::case::{self, Case, DragLaw as CaseDrag, Schedule as CaseSchedule};
 use coupler::node::{self, NodeBehaviour};
-use coupler::output::{write_grid_vtu, FieldData, PvdCollection};
+use coupler::output::{write_gas_final, write_grid_vtu, FieldData, PvdCollection};
 use coupler::protocol::fields::{DemFields, GasFields};
-use coupler::protocol::{GridSpec, Handshake, Role, PROTOCOL_VERSION};
+use coupler::protocol::{GridSpec, Handshake, Role};
 use gas_node::{GasSolver, ParticleInput};
-use std::io::Write;
 use std::path::PathBuf;
 
 #[path = "node/setup.rs"]
@@ -106,32 +105,19 @@ impl GasNode {
     }
 
     /// `gas_final.csv`: cell centre, interstitial velocity (cell-centred) and
-    /// modified pressure of every cell, x fastest (for verification scripts).
+    /// modified pressure of every cell (`coupler::output::write_gas_final`).
     fn write_final(&mut self) -> Result<(), String> {
         let n = self.spec.n_cells();
         let mut v = vec![[0.0; 3]; n];
         self.solver.cell_velocity(&mut v);
-        let p = self.solver.modified_pressure();
-        let path = self.out.join("gas_final.csv");
-        let mut w = std::io::BufWriter::new(std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?);
-        let mut text = String::from("x,y,z,u,v,w,p\n");
-        for c in 0..n {
-            let x = self.solver.cell_centre(c);
-            text.push_str(&format!("{:?},{:?},{:?},{:?},{:?},{:?},{:?}\n", x[0], x[1], x[2], v[c][0], v[c][1], v[c][2], p[c]));
-        }
-        w.write_all(text.as_bytes()).and_then(|_| w.flush()).map_err(|e| format!("{}: {e}", path.display()))
+        let centres: Vec<[f64; 3]> = (0..n).map(|c| self.solver.cell_centre(c)).collect();
+        write_gas_final(&self.out, &centres, &v, self.solver.modified_pressure())
     }
 }
 
 impl NodeBehaviour for GasNode {
     fn accept(&mut self, hs: &Handshake) -> Result<(), String> {
-        if hs.protocol_version != PROTOCOL_VERSION {
-            return Err(format!("protocol version {} from the coupler, this gas-node speaks {PROTOCOL_VERSION}", hs.protocol_version));
-        }
-        if hs.grid.as_ref() != Some(&self.spec) || hs.steps != self.case.run.steps || hs.dt_fluid != self.case.run.coupling_interval {
-            return Err("the coupler's handshake disagrees with this node's reading of the case file (grid, steps or Δt)".into());
-        }
-        Ok(())
+        hs.check_gas("gas-node", &self.spec, self.case.run.steps, self.case.run.coupling_interval)
     }
 
     fn monitor_names(&self) -> Vec<String> {
@@ -194,8 +180,8 @@ impl NodeBehaviour for GasNode {
             r.outer_iterations as f64,
         ];
         if let Some([lo, hi]) = self.case.monitors.bed_window {
-            m.push(layer_pressure_at(&self.spec, self.solver.modified_pressure(), lo));
-            m.push(layer_pressure_at(&self.spec, self.solver.modified_pressure(), hi));
+            m.push(self.spec.layer_mean_at(self.solver.modified_pressure(), lo));
+            m.push(self.spec.layer_mean_at(self.solver.modified_pressure(), hi));
         }
         Ok(m)
     }
@@ -244,19 +230,4 @@ impl NodeBehaviour for GasNode {
         self.time = coupler::checkpoint::bytes_f64(&time)?.first().copied().ok_or("no clock in the gas checkpoint")?;
         Ok(())
     }
-}
-
-/// Lateral mean of the cell pressure `p` at height `z`, linear between the
-/// centres of the cell layers (a pressure tap across the whole section);
-/// clamped to the first and last layer centre.
-fn layer_pressure_at(g: &GridSpec, p: &[f64], z: f64) -> f64 {
-    let [nx, ny, nz] = g.cells;
-    let layer = |k: usize| p[k * nx * ny..(k + 1) * nx * ny].iter().sum::<f64>() / (nx * ny) as f64;
-    let s = ((z - g.origin[2]) / g.spacing[2] - 0.5).clamp(0.0, (nz - 1) as f64);
-    let k = (s.floor() as usize).min(nz.saturating_sub(2));
-    if nz == 1 {
-        return layer(0);
-    }
-    let w = s - k as f64;
-    (1.0 - w) * layer(k) + w * layer(k + 1)
 }

@@ -18,10 +18,10 @@ use anyhow::{Context, Result};
 use coupler::case::{self, Case};
 use coupler::node::{self, NodeBehaviour};
 use coupler::openfoam::{self, OpenFoamGas};
-use coupler::output::{write_grid_vtu, FieldData, PvdCollection};
+use coupler::output::{write_gas_final, write_grid_vtu, FieldData, PvdCollection};
 use coupler::protocol::fields::{DemFields, GasFields};
-use coupler::protocol::{GridSpec, Handshake, Role, PROTOCOL_VERSION};
-use std::io::Write as _;
+use coupler::protocol::{GridSpec, Handshake, Role};
+
 use std::path::{Path, PathBuf};
 
 fn main() {
@@ -90,38 +90,15 @@ impl FoamNode {
         }
     }
 
-    /// `gas_final.csv`: x,y,z,u,v,w,p per cell (x fastest), p the modified pressure.
-    fn write_final_csv(&self) -> std::io::Result<()> {
-        let mut w = std::io::BufWriter::new(std::fs::File::create(self.out.join("gas_final.csv"))?);
-        writeln!(w, "x,y,z,u,v,w,p")?;
-        let p = self.p_mod();
-        for ((x, u), p) in openfoam::cell_centres(&self.spec)
-            .iter()
-            .zip(&self.fields.velocity)
-            .zip(&p)
-        {
-            writeln!(
-                w,
-                "{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-                x[0], x[1], x[2], u[0], u[1], u[2], p
-            )?;
-        }
-        w.flush()
+    /// `gas_final.csv` (`coupler::output::write_gas_final`), p the modified pressure.
+    fn write_final_csv(&self) -> Result<(), String> {
+        write_gas_final(&self.out, &openfoam::cell_centres(&self.spec), &self.fields.velocity, &self.p_mod())
     }
 }
 
 impl NodeBehaviour for FoamNode {
     fn accept(&mut self, hs: &Handshake) -> Result<(), String> {
-        if hs.protocol_version != PROTOCOL_VERSION {
-            return Err(format!("protocol version {} from the coupler, this openfoam-node speaks {PROTOCOL_VERSION}", hs.protocol_version));
-        }
-        if hs.grid.as_ref() != Some(&self.spec)
-            || hs.steps != self.case.run.steps
-            || hs.dt_fluid != self.case.run.coupling_interval
-        {
-            return Err("the coupler's handshake disagrees with this node's reading of the case file (grid, steps or Δt)".into());
-        }
-        Ok(())
+        hs.check_gas("openfoam-node", &self.spec, self.case.run.steps, self.case.run.coupling_interval)
     }
 
     fn monitor_names(&self) -> Vec<String> {
@@ -188,8 +165,8 @@ impl NodeBehaviour for FoamNode {
             .unwrap_or(0.0);
         let mut m = vec![u_in, pi, po, pi - po, 0.0, 0.0, 0.0];
         if let Some([lo, hi]) = self.case.monitors.bed_window {
-            m.push(layer_pressure_at(&self.spec, &gas.p_mod, lo));
-            m.push(layer_pressure_at(&self.spec, &gas.p_mod, hi));
+            m.push(self.spec.layer_mean_at(&gas.p_mod, lo));
+            m.push(self.spec.layer_mean_at(&gas.p_mod, hi));
         }
         m.extend([
             timing.app_solve_s,
@@ -227,8 +204,7 @@ impl NodeBehaviour for FoamNode {
     }
 
     fn finish(&mut self) -> Result<(), String> {
-        self.write_final_csv()
-            .map_err(|e| format!("writing gas_final.csv: {e}"))?;
+        self.write_final_csv()?;
         let mut gas = self
             .gas
             .take()
@@ -237,17 +213,3 @@ impl NodeBehaviour for FoamNode {
     }
 }
 
-/// Lateral mean of the cell pressure `p` at height `z`, linear between the
-/// centres of the cell layers, clamped to the first and last layer centre
-/// (the same tap as gas-node's).
-fn layer_pressure_at(g: &GridSpec, p: &[f64], z: f64) -> f64 {
-    let [nx, ny, nz] = g.cells;
-    let layer = |k: usize| p[k * nx * ny..(k + 1) * nx * ny].iter().sum::<f64>() / (nx * ny) as f64;
-    if nz == 1 {
-        return layer(0);
-    }
-    let s = ((z - g.origin[2]) / g.spacing[2] - 0.5).clamp(0.0, (nz - 1) as f64);
-    let k = (s.floor() as usize).min(nz - 2);
-    let w = s - k as f64;
-    (1.0 - w) * layer(k) + w * layer(k + 1)
-}

@@ -81,6 +81,21 @@ impl GridSpec {
     pub fn index(&self, i: usize, j: usize, k: usize) -> usize {
         i + self.cells[0] * (j + self.cells[1] * k)
     }
+
+    /// Lateral mean of the cell field `p` at height `z`, linear between the
+    /// centres of the cell layers and clamped to the first and last layer
+    /// centre: a pressure tap across the whole section (`monitors.bed_window`).
+    pub fn layer_mean_at(&self, p: &[f64], z: f64) -> f64 {
+        let [nx, ny, nz] = self.cells;
+        let layer = |k: usize| p[k * nx * ny..(k + 1) * nx * ny].iter().sum::<f64>() / (nx * ny) as f64;
+        if nz == 1 {
+            return layer(0);
+        }
+        let s = ((z - self.origin[2]) / self.spacing[2] - 0.5).clamp(0.0, (nz - 1) as f64);
+        let k = (s.floor() as usize).min(nz - 2);
+        let w = s - k as f64;
+        (1.0 - w) * layer(k) + w * layer(k + 1)
+    }
 }
 
 /// Sent by the coupler to each node before the first step. Each node also
@@ -109,6 +124,26 @@ pub struct Handshake {
     pub record: Option<String>,
     /// Restart: the checkpoint folder holding `<node>.bin` to load after the handshake.
     pub restart: Option<String>,
+}
+
+impl Handshake {
+    /// A node's check of the protocol version.
+    pub fn check_version(&self, node: &str) -> Result<(), String> {
+        if self.protocol_version != PROTOCOL_VERSION {
+            return Err(format!("protocol version {} from the coupler, this {node} speaks {PROTOCOL_VERSION}", self.protocol_version));
+        }
+        Ok(())
+    }
+
+    /// A gas node's check against its own reading of the case: version,
+    /// grid, step count and Δt_fluid.
+    pub fn check_gas(&self, node: &str, grid: &GridSpec, steps: u64, dt_fluid: f64) -> Result<(), String> {
+        self.check_version(node)?;
+        if self.grid.as_ref() != Some(grid) || self.steps != steps || self.dt_fluid != dt_fluid {
+            return Err("the coupler's handshake disagrees with this node's reading of the case file (grid, steps or Δt)".into());
+        }
+        Ok(())
+    }
 }
 
 /// Supervisor → node.

@@ -7,29 +7,8 @@ use super::ghia;
 use super::references::ergun_gradient;
 use super::{Series, Verdict};
 use crate::case::{Boundary, Case, FrozenVoidage, GasInitial};
-use crate::output::Metric;
+use crate::output::{read_gas_final, FinalFields, Metric};
 use std::path::Path;
-
-/// Final cell fields: centre and velocity of each cell, x fastest.
-struct Final {
-    x: Vec<[f64; 3]>,
-    u: Vec<[f64; 3]>,
-}
-
-fn read_final(out: &Path) -> Result<Final, String> {
-    let path = out.join("gas_final.csv");
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let (mut x, mut u) = (Vec::new(), Vec::new());
-    for (i, line) in text.lines().enumerate().skip(1) {
-        let v: Vec<f64> = line.split(',').map(|t| t.parse::<f64>()).collect::<Result<_, _>>().map_err(|e| format!("{} line {}: {e}", path.display(), i + 1))?;
-        if v.len() != 7 {
-            return Err(format!("{} line {}: 7 columns expected", path.display(), i + 1));
-        }
-        x.push([v[0], v[1], v[2]]);
-        u.push([v[3], v[4], v[5]]);
-    }
-    Ok(Final { x, u })
-}
 
 fn grid_of(case: &Case) -> Result<&crate::case::Grid, String> {
     Ok(&case.coupling.as_ref().ok_or("no [coupling.grid]")?.grid)
@@ -39,7 +18,7 @@ fn grid_of(case: &Case) -> Result<&crate::case::Grid, String> {
 /// direction `along`, at the cell-centre positions along it; the centre value
 /// across (`across`) is interpolated between the two middle cell columns
 /// (exact at the centre for an odd cell count). First z layer.
-fn centreline(case: &Case, f: &Final, along: usize, across: usize, comp: usize) -> Result<(Vec<f64>, Vec<f64>), String> {
+fn centreline(case: &Case, f: &FinalFields, along: usize, across: usize, comp: usize) -> Result<(Vec<f64>, Vec<f64>), String> {
     let g = grid_of(case)?;
     let n = g.cells;
     let idx = |i: usize, j: usize| i + n[0] * j;
@@ -47,12 +26,12 @@ fn centreline(case: &Case, f: &Final, along: usize, across: usize, comp: usize) 
     let line_at = |k: usize| -> (f64, f64) {
         // Two cells across that bracket the centre.
         let cols: Vec<usize> = (0..n[across]).collect();
-        let pos = |c: usize| if across == 0 { f.x[idx(c, k)][0] } else { f.x[idx(k, c)][1] };
-        let val = |c: usize| if across == 0 { f.u[idx(c, k)][comp] } else { f.u[idx(k, c)][comp] };
+        let pos = |c: usize| if across == 0 { f.centre[idx(c, k)][0] } else { f.centre[idx(k, c)][1] };
+        let val = |c: usize| if across == 0 { f.velocity[idx(c, k)][comp] } else { f.velocity[idx(k, c)][comp] };
         let hi = cols.iter().position(|&c| pos(c) >= mid).unwrap_or(n[across] - 1).max(1).min(n[across] - 1);
         let (a, b) = (hi - 1, hi);
         let s = if (pos(b) - pos(a)).abs() > 0.0 { ((mid - pos(a)) / (pos(b) - pos(a))).clamp(0.0, 1.0) } else { 0.0 };
-        let p = if along == 0 { f.x[idx(k, 0)][0] } else { f.x[idx(0, k)][1] };
+        let p = if along == 0 { f.centre[idx(k, 0)][0] } else { f.centre[idx(0, k)][1] };
         (p, val(a) + s * (val(b) - val(a)))
     };
     let (mut xs, mut vs) = (Vec::new(), Vec::new());
@@ -77,7 +56,7 @@ pub fn cavity(case: &Case, out: &Path) -> Result<Verdict, String> {
     let lid_u = lid[0];
     let re = gas.density * lid_u.abs() * side / gas.viscosity;
     let (ut, vt) = ghia::tables(re).ok_or(format!("Ghia et al. tabulate Re = 100 and 1000; this cavity has Re = {re:.3}"))?;
-    let f = read_final(out)?;
+    let f = read_gas_final(out)?;
     let tol = case.verification.as_ref().map(|v| v.tolerance).unwrap_or(0.01);
     let mut v = Verdict::default();
     // u(y) on x = centre, with the wall values at both ends.
@@ -117,13 +96,13 @@ pub fn channel(case: &Case, out: &Path) -> Result<Verdict, String> {
         return Err("channel verification needs gas.body_force = [G, 0, 0] with G ≠ 0".into());
     }
     let h = g.spacing[1] * g.cells[1] as f64;
-    let f = read_final(out)?;
+    let f = read_gas_final(out)?;
     let u_max = gx * h * h / (8.0 * mu);
     // Mean over the section weighted by the cell widths across (a stretched
     // grid has unequal cells).
     let widths = g.widths();
     let (mut worst, mut mean, mut wsum) = (0.0f64, 0.0, 0.0);
-    for (c, (x, u)) in f.x.iter().zip(&f.u).enumerate() {
+    for (c, (x, u)) in f.centre.iter().zip(&f.velocity).enumerate() {
         let y = x[1] - g.origin[1];
         worst = worst.max((u[0] - gx / (2.0 * mu) * y * (h - y)).abs());
         let w = widths[1][(c / g.cells[0]) % g.cells[1]];
