@@ -1,6 +1,7 @@
 //! The bytes of a [`DemState`]: a magic word ("AUGDEM" and the format
 //! number), then little-endian u64 lengths and 64-bit words (f64 by their
-//! bits), in the order of `DemState::visit`, which both directions use. No
+//! bits), in the order of `DemState::visit`, which both directions use
+//! ([`coupler::checkpoint::words`], shared with the gas node). No
 //! serde here: the library stays free of serialisation frameworks.
 //!
 //! Format history: 5 (particles, lists, walls, dampers, meshes, feeds,
@@ -14,73 +15,28 @@ use crate::feed::{FeedState, OutletState};
 use crate::geometry::mesh::{MeshLoad, MeshPair};
 use crate::neighbour_list::ListedPair;
 use crate::params::Vec3;
+use coupler::checkpoint::words::{arrs, bool_, bools, f64_, f64s, u32_, u32s, u64_, Reader, Words, Writer};
 
 /// "AUGDEM" in the high bytes, the format in the low 16 bits.
 const MAGIC: u64 = 0x4155_4744_454d_0006;
 const VERSION_MASK: u64 = 0xffff;
 
-/// Writes or reads one value at a time, in one order for both directions.
-trait Io {
-    fn word(&mut self, w: &mut u64);
-    fn len(&mut self, n: usize) -> usize;
-    fn ok(&self) -> bool;
-}
-
-fn f64_(io: &mut dyn Io, x: &mut f64) {
-    let mut w = x.to_bits();
-    io.word(&mut w);
-    *x = f64::from_bits(w);
-}
-
-fn vec3s(io: &mut dyn Io, v: &mut Vec<Vec3>) {
+/// Three f64 words per vector.
+fn vec3s(io: &mut dyn Words, v: &mut Vec<Vec3>) {
     let n = io.len(v.len());
     v.resize(n, Vec3::zeros());
-    for x in v.iter_mut() {
-        for c in x.iter_mut() {
-            f64_(io, c);
-        }
-    }
+    v.iter_mut().flat_map(|x| x.iter_mut()).for_each(|c| f64_(io, c));
 }
 
-fn f64s(io: &mut dyn Io, v: &mut Vec<f64>) {
-    let n = io.len(v.len());
-    v.resize(n, 0.0);
-    v.iter_mut().for_each(|x| f64_(io, x));
-}
-
-fn bools(io: &mut dyn Io, v: &mut Vec<bool>) {
-    let n = io.len(v.len());
-    v.resize(n, false);
-    for b in v.iter_mut() {
-        let mut w = *b as u64;
-        io.word(&mut w);
-        *b = w != 0;
-    }
-}
-
-fn u32s(io: &mut dyn Io, v: &mut Vec<u32>) {
-    let n = io.len(v.len());
-    v.resize(n, 0);
-    for x in v.iter_mut() {
-        let mut w = *x as u64;
-        io.word(&mut w);
-        *x = w as u32;
-    }
-}
-
-fn u64_(io: &mut dyn Io, x: &mut u64) {
-    io.word(x);
-}
-
-fn bool_(io: &mut dyn Io, b: &mut bool) {
-    let mut w = *b as u64;
-    io.word(&mut w);
-    *b = w != 0;
+/// An index pair (two u32) in two words.
+fn pair_(io: &mut dyn Words, a: &mut u32, b: &mut u32) {
+    u32_(io, a);
+    u32_(io, b);
 }
 
 impl DemState {
     /// Every field, in the byte order.
-    fn visit(&mut self, io: &mut dyn Io) {
+    fn visit(&mut self, io: &mut dyn Words) {
         f64_(io, &mut self.time);
         u64_(io, &mut self.steps);
         bool_(io, &mut self.forces_ready);
@@ -91,10 +47,7 @@ impl DemState {
         let n = io.len(self.pairs.len());
         self.pairs.resize(n, ListedPair { a: 0, b: 0, xi: Vec3::zeros(), touching: false });
         for p in self.pairs.iter_mut() {
-            let (mut a, mut b) = (p.a as u64, p.b as u64);
-            io.word(&mut a);
-            io.word(&mut b);
-            (p.a, p.b) = (a as u32, b as u32);
+            pair_(io, &mut p.a, &mut p.b);
             for c in p.xi.iter_mut() {
                 f64_(io, c);
             }
@@ -110,21 +63,12 @@ impl DemState {
         let n = io.len(self.wall_near.len());
         self.wall_near.resize(n, (0, 0));
         for (a, b) in self.wall_near.iter_mut() {
-            let (mut x, mut y) = (*a as u64, *b as u64);
-            io.word(&mut x);
-            io.word(&mut y);
-            (*a, *b) = (x as u32, y as u32);
+            pair_(io, a, b);
         }
         vec3s(io, &mut self.damper_vel);
         vec3s(io, &mut self.damper_force);
-        for v in [&mut self.damper_rates_prev, &mut self.damper_rates_next] {
-            let n = io.len(v.len());
-            v.resize(n, [0.0; 2]);
-            for r in v.iter_mut() {
-                f64_(io, &mut r[0]);
-                f64_(io, &mut r[1]);
-            }
-        }
+        arrs(io, &mut self.damper_rates_prev);
+        arrs(io, &mut self.damper_rates_next);
         let t = &mut self.tally;
         let (mut pairs, mut walls) = (t.pairs as u64, t.walls as u64);
         io.word(&mut pairs);
@@ -144,10 +88,7 @@ impl DemState {
             let n = io.len(m.near.len());
             m.near.resize(n, MeshPair { particle: 0, triangle: 0, xi: Vec3::zeros(), roll: Vec3::zeros(), touching: false, shift: Vec3::zeros() });
             for q in m.near.iter_mut() {
-                let (mut a, mut b) = (q.particle as u64, q.triangle as u64);
-                io.word(&mut a);
-                io.word(&mut b);
-                (q.particle, q.triangle) = (a as u32, b as u32);
+                pair_(io, &mut q.particle, &mut q.triangle);
                 q.xi.iter_mut().chain(q.roll.iter_mut()).chain(q.shift.iter_mut()).for_each(|c| f64_(io, c));
                 bool_(io, &mut q.touching);
             }
@@ -184,10 +125,7 @@ impl DemState {
         let n = io.len(self.cyl_near.len());
         self.cyl_near.resize(n, (0, 0));
         for (a, b) in self.cyl_near.iter_mut() {
-            let (mut x, mut y) = (*a as u64, *b as u64);
-            io.word(&mut x);
-            io.word(&mut y);
-            (*a, *b) = (x as u32, y as u32);
+            pair_(io, a, b);
         }
         let n = io.len(self.cyl_loads.len());
         self.cyl_loads.resize(n, MeshLoad::default());
@@ -200,63 +138,14 @@ impl DemState {
     }
 
     pub fn to_bytes(&self) -> Vec<u8> {
-        struct W(Vec<u8>);
-        impl Io for W {
-            fn word(&mut self, w: &mut u64) {
-                self.0.extend_from_slice(&w.to_le_bytes());
-            }
-            fn len(&mut self, n: usize) -> usize {
-                self.0.extend_from_slice(&(n as u64).to_le_bytes());
-                n
-            }
-            fn ok(&self) -> bool {
-                true
-            }
-        }
-        let mut w = W(MAGIC.to_le_bytes().to_vec());
+        let mut w = Writer::new(MAGIC);
         self.clone().visit(&mut w);
-        w.0
+        w.into_bytes()
     }
 
     pub fn from_bytes(bytes: &[u8]) -> Result<DemState, DemError> {
-        struct R<'a> {
-            b: &'a [u8],
-            at: usize,
-            short: bool,
-        }
-        impl R<'_> {
-            fn next(&mut self) -> u64 {
-                match self.b.get(self.at..self.at + 8) {
-                    Some(s) => {
-                        self.at += 8;
-                        u64::from_le_bytes(s.try_into().unwrap())
-                    }
-                    None => {
-                        self.short = true;
-                        0
-                    }
-                }
-            }
-        }
-        impl Io for R<'_> {
-            fn word(&mut self, w: &mut u64) {
-                *w = self.next();
-            }
-            fn len(&mut self, _: usize) -> usize {
-                let n = self.next() as usize;
-                // a length beyond the remaining bytes is a damaged file
-                if n > (self.b.len() - self.at.min(self.b.len())) / 8 {
-                    self.short = true;
-                    return 0;
-                }
-                n
-            }
-            fn ok(&self) -> bool {
-                !self.short
-            }
-        }
         let bad = |why: &str| DemError::invalid("checkpoint", why);
-        let mut r = R { b: bytes, at: 0, short: false };
+        let mut r = Reader::new(bytes);
         let magic = r.next();
         if magic & !VERSION_MASK != MAGIC & !VERSION_MASK {
             return Err(bad("not a DEM checkpoint (no AUGDEM magic word)"));
@@ -273,7 +162,7 @@ impl DemState {
         }
         let mut s = DemState::default();
         s.visit(&mut r);
-        if !r.ok() || r.at != bytes.len() {
+        if !r.complete() {
             return Err(bad("the DEM checkpoint is cut short or has trailing bytes"));
         }
         Ok(s)

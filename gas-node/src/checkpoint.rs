@@ -14,11 +14,13 @@
 //! (`tests/tests/restart.rs`) fail: a restarted run then differs.
 //!
 //! Bytes: a magic word, then little-endian u64 lengths and f64 bits, in the
-//! order of [`GasState::visit`], which both directions use. No serde here.
+//! order of [`GasState::visit`], which both directions use
+//! ([`coupler::checkpoint::words`], shared with the DEM node). No serde here.
 
 use crate::error::GasError;
 use crate::fields::ParticleInput;
 use crate::solver::GasSolver;
+use coupler::checkpoint::words::{arrs, f64_, f64s, Reader, Words, Writer};
 
 const MAGIC: u64 = 0x4155_4747_4153_0002; // "AUGGAS", format 2
 
@@ -130,33 +132,9 @@ pub fn restore(s: &mut GasSolver, st: GasState) -> Result<(), GasError> {
     Ok(())
 }
 
-/// Writes or reads 64-bit words, in one order for both directions.
-trait Io {
-    fn word(&mut self, w: &mut u64);
-    fn len(&mut self, n: usize) -> usize;
-}
-
-fn f64_(io: &mut dyn Io, x: &mut f64) {
-    let mut w = x.to_bits();
-    io.word(&mut w);
-    *x = f64::from_bits(w);
-}
-
-fn arrs<const N: usize>(io: &mut dyn Io, v: &mut Vec<[f64; N]>) {
-    let n = io.len(v.len());
-    v.resize(n, [0.0; N]);
-    v.iter_mut().flatten().for_each(|x| f64_(io, x));
-}
-
-fn f64s(io: &mut dyn Io, v: &mut Vec<f64>) {
-    let n = io.len(v.len());
-    v.resize(n, 0.0);
-    v.iter_mut().for_each(|x| f64_(io, x));
-}
-
 impl GasState {
     /// Every field, in the byte order.
-    fn visit(&mut self, io: &mut dyn Io) {
+    fn visit(&mut self, io: &mut dyn Words) {
         f64_(io, &mut self.time);
         io.word(&mut self.steps);
         for set in [&mut self.u, &mut self.u_old, &mut self.u_old2, &mut self.phi, &mut self.face_eps, &mut self.pres_dcoef] {
@@ -178,60 +156,19 @@ impl GasState {
     }
 
     pub fn to_bytes(&self) -> Vec<u8> {
-        struct W(Vec<u8>);
-        impl Io for W {
-            fn word(&mut self, w: &mut u64) {
-                self.0.extend_from_slice(&w.to_le_bytes());
-            }
-            fn len(&mut self, n: usize) -> usize {
-                self.0.extend_from_slice(&(n as u64).to_le_bytes());
-                n
-            }
-        }
-        let mut w = W(MAGIC.to_le_bytes().to_vec());
+        let mut w = Writer::new(MAGIC);
         self.clone().visit(&mut w);
-        w.0
+        w.into_bytes()
     }
 
     pub fn from_bytes(bytes: &[u8]) -> Result<GasState, GasError> {
-        struct R<'a> {
-            b: &'a [u8],
-            at: usize,
-            short: bool,
-        }
-        impl Io for R<'_> {
-            fn word(&mut self, w: &mut u64) {
-                match self.b.get(self.at..self.at + 8) {
-                    Some(s) => {
-                        self.at += 8;
-                        *w = u64::from_le_bytes(s.try_into().unwrap());
-                    }
-                    None => {
-                        self.short = true;
-                        *w = 0;
-                    }
-                }
-            }
-            fn len(&mut self, _: usize) -> usize {
-                let mut n = 0;
-                self.word(&mut n);
-                // a length beyond the remaining bytes is a damaged file
-                if n as usize > (self.b.len() - self.at.min(self.b.len())) / 8 {
-                    self.short = true;
-                    return 0;
-                }
-                n as usize
-            }
-        }
-        let mut r = R { b: bytes, at: 0, short: false };
-        let mut magic = 0;
-        r.word(&mut magic);
-        if magic != MAGIC {
+        let mut r = Reader::new(bytes);
+        if r.next() != MAGIC {
             return Err(GasError::bad("not a gas checkpoint of this format"));
         }
         let mut s = GasState::default();
         s.visit(&mut r);
-        if r.short || r.at != bytes.len() {
+        if !r.complete() {
             return Err(GasError::bad("the gas checkpoint is cut short or has trailing bytes"));
         }
         Ok(s)

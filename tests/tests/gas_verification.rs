@@ -69,7 +69,7 @@ fn cavity_verification_fails_when_the_flow_is_not_developed() {
     // The check can fail: stopped at t = 0.5 s the Re 100 cavity is far from
     // Ghia's steady profiles, and the coupler must say so with exit 3.
     let dir = tempfile::tempdir().unwrap();
-    let case = case_variant("cavity-re100", dir.path(), &[("end_time = 10.0", "end_time = 0.5")]);
+    let case = case_variant("cavity-re100", dir.path(), &[("end_time = 30.0", "end_time = 0.5")]);
     let out = dir.path().join("out");
     let r = run_with_watchdog(&["run", case.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], Duration::from_secs(300));
     assert_eq!(r.code(), 3, "stdout:\n{}\nstderr:\n{}", r.stdout, r.stderr);

@@ -268,6 +268,15 @@ normal = [0.0, 0.0, -1.0]
     }
 
     #[test]
+    fn a_feed_reaching_across_a_plane_wall_is_refused_with_both_keys() {
+        // the disc feed's centres (r_max 2 mm) span z = 0.087 .. 0.093
+        let wall = |z: f64| CASE.replace("[[dem.cylinders]]", &format!("[[dem.walls]]\npoint = [0.0, 0.0, {z}]\nnormal = [0.0, 0.0, 1.0]\n[[dem.cylinders]]"));
+        assert!(parse(&wall(0.085), Path::new("case.toml")).is_ok());
+        let m = message(&wall(0.0855));
+        assert!(m.contains("dem.feeds[0]") && m.contains("dem.walls[0]") && m.contains("1.5000e-3"), "{m}");
+    }
+
+    #[test]
     fn bad_entries_name_key_value_and_what_is_allowed() {
         let m = message(&CASE.replace("mass_rate = 4.0", "mass_rate = -4.0"));
         assert!(m.contains("dem.feeds[0].mass_rate") && m.contains("-4") && m.contains("kg/s"), "{m}");

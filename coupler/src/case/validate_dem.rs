@@ -62,6 +62,7 @@ pub(super) fn dem(d: RawDem, run: &Run, case_path: &Path, e: &mut Errors) -> Dem
     let case_dir = case_path.parent().unwrap_or(Path::new("."));
     let insert: Vec<Insert> = d.insert.unwrap_or_default().iter().enumerate().map(|(i, r)| insert(r, i, domain_min, domain_max, case_dir, e)).collect();
     let feeds: Vec<_> = d.feeds.unwrap_or_default().iter().enumerate().map(|(i, f)| super::dem_flow::feed(f, i, (domain_min, domain_max), particle.radius, e)).collect();
+    super::clearance::check(&walls, &insert, &feeds, particle.radius, e);
     let cylinders = d.cylinders.unwrap_or_default().iter().enumerate().map(|(i, c)| super::dem_flow::cylinder(c, i, e)).collect();
     let outlets = d.outlets.unwrap_or_default().iter().enumerate().map(|(i, o)| super::dem_flow::outlet(o, i, e)).collect();
     if insert.is_empty() && feeds.is_empty() && d.screw.as_ref().is_none_or(|s| s.fill.is_none()) {

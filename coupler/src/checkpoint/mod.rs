@@ -5,6 +5,8 @@
 //! and renamed once all three files are in, so a folder with the final name
 //! is always complete. `coupler run --restart <folder>` continues from it.
 
+pub mod words;
+
 use crate::protocol::{Role, PROTOCOL_VERSION};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};

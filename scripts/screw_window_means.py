@@ -1,0 +1,65 @@
+"""Means of a screw run's monitors over a time window, from its series.csv.
+
+For fed screw runs (cases/screw-vertical), whose power never settles into the
+5 % band of the coupler's steady test while the chute floods and drains, the
+flow is judged by mass instead: over the window the monitored mass flow, the
+feed's and the outlet's rates (slopes of their cumulative masses) and the
+change of the particle count are printed, and the window is called steady
+when the three rates agree within --tol (relative to the monitored flow)
+and the hold-up of its first and second halves within the same --tol.
+
+Usage: python3 scripts/screw_window_means.py RUN_DIR [RUN_DIR ...] [--from T] [--tol 0.1]
+RUN_DIR is a `coupler run --out` folder or a sweep point (point_NNN). One
+line per run; --from defaults to the last third of the run.
+"""
+import argparse
+import csv
+import os
+
+COLS = ["screw_mass_flow", "screw_holdup_mass", "screw_axial_velocity", "screw_swirl_velocity",
+        "screw_power", "screw_torque", "screw_max_wear_depth"]
+
+
+def rows_of(run):
+    with open(os.path.join(run, "series.csv")) as f:
+        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+
+
+def mean(rows, key):
+    return sum(r[key] for r in rows) / len(rows)
+
+
+def rate(rows, key):
+    """Slope of a cumulative mass over the window (kg/s)."""
+    return (rows[-1][key] - rows[0][key]) / (rows[-1]["time"] - rows[0]["time"])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--from", dest="t0", type=float, default=None, help="window start, s (default: the last third)")
+    ap.add_argument("--tol", type=float, default=0.1)
+    a = ap.parse_args()
+    print("run, window s, mass flow kg/s, feed kg/s, outlet kg/s, hold-up kg (1st/2nd half), axial m/s, "
+          "swirl m/s, power W, max wear m (end), steady")
+    for run in a.runs:
+        rows = rows_of(run)
+        t_end = rows[-1]["time"]
+        t0 = a.t0 if a.t0 is not None else t_end * 2.0 / 3.0
+        w = [r for r in rows if r["time"] >= t0]
+        if len(w) < 4:
+            raise SystemExit(f"{run}: fewer than 4 rows after t = {t0} s (the run ends at {t_end} s)")
+        half = len(w) // 2
+        m = {k: mean(w, "dem." + k) for k in COLS}
+        feed = rate(w, "dem.feed0_mass") if "dem.feed0_mass" in w[0] else float("nan")
+        out = rate(w, "dem.outlet0_mass") if "dem.outlet0_mass" in w[0] else float("nan")
+        h1, h2 = mean(w[:half], "dem.screw_holdup_mass"), mean(w[half:], "dem.screw_holdup_mass")
+        q = m["screw_mass_flow"]
+        steady = all(abs(x - q) <= a.tol * q for x in (feed, out)) and abs(h2 - h1) <= a.tol * 0.5 * (h1 + h2)
+        print(f"{run}, {w[0]['time']:.2f}-{t_end:.2f}, {q:.3f}, {feed:.3f}, {out:.3f}, {h1:.3f}/{h2:.3f}, "
+              f"{m['screw_axial_velocity']:.3f}, {m['screw_swirl_velocity']:.3f}, {m['screw_power']:.1f}, "
+              f"{w[-1]['dem.screw_max_wear_depth']:.3e}, {'yes' if steady else 'no'}")
+
+
+if __name__ == "__main__":
+    main()
