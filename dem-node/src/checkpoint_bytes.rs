@@ -34,6 +34,20 @@ fn pair_(io: &mut dyn Words, a: &mut u32, b: &mut u32) {
     u32_(io, b);
 }
 
+/// The contact state of one kind of analytic wall (planes, cylinders):
+/// tangential springs, touching flags, rolling springs, the near list of
+/// (particle, wall) pairs.
+fn wall_contacts(io: &mut dyn Words, xi: &mut Vec<Vec3>, touching: &mut Vec<bool>, roll: &mut Vec<Vec3>, near: &mut Vec<(u32, u32)>) {
+    vec3s(io, xi);
+    bools(io, touching);
+    vec3s(io, roll);
+    let n = io.len(near.len());
+    near.resize(n, (0, 0));
+    for (a, b) in near.iter_mut() {
+        pair_(io, a, b);
+    }
+}
+
 impl DemState {
     /// Every field, in the byte order.
     fn visit(&mut self, io: &mut dyn Words) {
@@ -57,14 +71,7 @@ impl DemState {
         vec3s(io, &mut self.list_x_ref);
         bool_(io, &mut self.list_built);
         u64_(io, &mut self.list_builds);
-        vec3s(io, &mut self.wall_xi);
-        bools(io, &mut self.wall_touching);
-        vec3s(io, &mut self.wall_roll);
-        let n = io.len(self.wall_near.len());
-        self.wall_near.resize(n, (0, 0));
-        for (a, b) in self.wall_near.iter_mut() {
-            pair_(io, a, b);
-        }
+        wall_contacts(io, &mut self.wall_xi, &mut self.wall_touching, &mut self.wall_roll, &mut self.wall_near);
         vec3s(io, &mut self.damper_vel);
         vec3s(io, &mut self.damper_force);
         arrs(io, &mut self.damper_rates_prev);
@@ -119,14 +126,7 @@ impl DemState {
             io.word(&mut o.removed);
             f64_(io, &mut o.removed_mass);
         }
-        vec3s(io, &mut self.cyl_xi);
-        bools(io, &mut self.cyl_touching);
-        vec3s(io, &mut self.cyl_roll);
-        let n = io.len(self.cyl_near.len());
-        self.cyl_near.resize(n, (0, 0));
-        for (a, b) in self.cyl_near.iter_mut() {
-            pair_(io, a, b);
-        }
+        wall_contacts(io, &mut self.cyl_xi, &mut self.cyl_touching, &mut self.cyl_roll, &mut self.cyl_near);
         let n = io.len(self.cyl_loads.len());
         self.cyl_loads.resize(n, MeshLoad::default());
         for l in self.cyl_loads.iter_mut() {
