@@ -84,7 +84,8 @@ def main():
     W, Z0, SLOPE_DEG, Z_TOP = a.half_width, a.z0, a.slope, a.top
     path = a.out
     lines = ["solid chute"]
-    for t in triangles():
+    tris = triangles()
+    for t in tris:
         n = normal(*t)
         lines.append(f"  facet normal {n[0]:.6g} {n[1]:.6g} {n[2]:.6g}")
         lines.append("    outer loop")
@@ -94,7 +95,7 @@ def main():
     lines.append("endsolid chute")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
-    print(f"wrote {path}: {len(triangles())} triangles, window half-angle "
+    print(f"wrote {path}: {len(tris)} triangles, window half-angle "
           f"{math.degrees(math.asin(W / R)):.2f} deg, floor at {SLOPE_DEG} deg")
 
 
