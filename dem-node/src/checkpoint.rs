@@ -186,6 +186,7 @@ pub fn restore(dem: &mut Dem, s: DemState) -> Result<(), DemError> {
     dem.list.x_ref = s.list_x_ref;
     dem.list.built = s.list_built;
     dem.list.builds = s.list_builds;
+    dem.list.pairs_replaced();
     let w = &mut dem.wall_history;
     (w.xi, w.touching, w.roll, w.near) = (s.wall_xi, s.wall_touching, s.wall_roll, s.wall_near);
     dem.dampers.vel = s.damper_vel;

@@ -176,6 +176,7 @@ impl NeighbourList {
                 }
             }
         }
+        self.scratch.forget_partition();
         let old = self.x_ref.clone();
         for (i, x) in old.into_iter().enumerate() {
             self.x_ref[new_of[i] as usize] = x;
@@ -190,6 +191,7 @@ impl NeighbourList {
                 .store_with_roll(p.a as usize, p.b as usize, p.xi, roll);
         }
         self.carry.begin();
+        self.scratch.forget_partition();
         self.cells.bin(pos, radius);
         self.pairs.clear();
         self.roll.clear();
@@ -212,6 +214,12 @@ impl NeighbourList {
         self.x_ref.copy_from_slice(pos);
         self.built = true;
         self.builds += 1;
+    }
+
+    /// Drop what the force loop derived from the pairs (their split between
+    /// threads), after the pairs were replaced from outside (a checkpoint).
+    pub(crate) fn pairs_replaced(&mut self) {
+        self.scratch.forget_partition();
     }
 
     /// The listed pairs, for the force loop to update ξ and `touching`.

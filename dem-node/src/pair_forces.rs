@@ -18,18 +18,14 @@
 //! one loop the compiler vectorizes (branch-free law); then each pair's
 //! [`PairOut`] (torques, rolling), handed on in list order. The particle
 //! arrays are read in place: packing them into per-particle records each step
-//! cost more (O(N) traffic) than it saved, measured. A pair's
-//! result depends on the particle state and its own history only, and
-//! [`scatter`] adds it to the two bodies. With one thread results are
-//! scattered as they come; with more, fixed chunks of pairs ([`PAR_CHUNK`])
-//! are computed in parallel, each into a compact buffer of its touching
-//! pairs' results (a slot per listed pair was 160 B × all pairs of traffic
-//! per step), then scattered in parallel by body index range: each thread
-//! reads every result in list order and adds only to its own bodies. Either
-//! way every body receives the same terms in the same order, so forces and
-//! histories are bit-identical for any thread count; the contact tally is
-//! summed per chunk, then over chunks in order, in both paths. Each thread
-//! keeps its [`ContactBatch`] (200 kB) between evaluations.
+//! cost more (O(N) traffic) than it saved, measured. A pair's result depends
+//! on the particle state and its own history only. The list is cut into
+//! segments that threads run at once, each adding to the bodies it owns and
+//! keeping the few shares for other bodies for afterwards ([`partition`]):
+//! every body still receives its terms in list order, as from one pass over
+//! the list, so forces and histories are bit-identical for any thread count;
+//! the contact tally is summed per segment, then over segments in order.
+//! Each thread keeps its [`ContactBatch`] (200 kB) between evaluations.
 
 use crate::contact::batch::{ContactBatch, BATCH};
 use crate::contact::damping::Dampers;
@@ -40,17 +36,12 @@ use crate::params::Vec3;
 use crate::particles::Particles;
 use crate::periodic::Periodic;
 use crate::stats::ContactTally;
+use partition::{AddShare, Direct, Partition, Share, SharedSinks};
 use rayon::prelude::*;
-use scatter::{merge, scatter, scatter_parallel, Sinks};
+use segments::{deferred, merge, segment, Segment};
 
-mod scatter;
-
-/// Pairs per parallel work item; fixed, so the split never depends on the
-/// number of threads (only whole pairs are computed per item anyway).
-pub const PAR_CHUNK: usize = 2048;
-
-/// Below this many listed pairs one thread does all (the fork costs more).
-const PAR_MIN_PAIRS: usize = 4 * PAR_CHUNK;
+mod partition;
+mod segments;
 
 /// What one touching pair adds to its bodies a and b (b gets −force and
 /// −damping; the rates add to both).
@@ -70,9 +61,19 @@ pub struct PairOut {
 /// Buffers of the force loop, kept between evaluations (not state).
 #[derive(Debug, Clone, Default)]
 pub struct PairScratch {
-    /// per chunk of [`PAR_CHUNK`] listed pairs: the touching pairs' results
-    /// in list order and the chunk's tally
-    chunks: Vec<(Vec<PairOut>, ContactTally)>,
+    /// the segments of the current list and the owner of each particle
+    /// (made at the first evaluation after a rebuild)
+    part: Option<Partition>,
+    /// per segment: the shares kept for bodies of earlier segments, in list
+    /// order, and the segment's tally
+    segs: Vec<(Vec<Share>, ContactTally)>,
+}
+
+impl PairScratch {
+    /// Forget the partition (the list changed).
+    pub(crate) fn forget_partition(&mut self) {
+        self.part = None;
+    }
 }
 
 thread_local! {
@@ -117,7 +118,13 @@ pub fn pair_forces<L: ContactLaw + Sync, R: RollingLaw + Sync>(
 ) {
     let threads = rayon::current_num_threads();
     let per = *list.periodic();
+    let n = p.pos.len();
     let (pairs, roll, scratch) = list.pairs_roll_scratch_mut();
+    let PairScratch { part, segs } = scratch;
+    let part = match part {
+        Some(q) if q.fits(pairs.len(), n) => q,
+        _ => part.insert(Partition::new(pairs.iter().map(|q| (q.a, q.b, q.touching)), n)),
+    };
     // the particle state is read and the results written by field, so that
     // both can be borrowed at once (no packed copies: their O(N) traffic per
     // step cost more than it saved, measured)
@@ -135,59 +142,49 @@ pub fn pair_forces<L: ContactLaw + Sync, R: RollingLaw + Sync>(
         rates: &dmp.rates.prev,
         half_dt: dmp.half_dt,
     };
-    let mut acc = Sinks {
-        force: &mut p.force,
-        torque: &mut p.torque,
-        damping: &mut dmp.force,
-        rates: &mut dmp.rates.next,
-    };
-    let acc = &mut acc;
-    if threads > 1 && pairs.len() >= PAR_MIN_PAIRS {
-        let chunks = &mut scratch.chunks;
-        chunks.resize_with(pairs.len().div_ceil(PAR_CHUNK), Default::default);
-        let run =
-            |pc: &mut [ListedPair], oc: &mut (Vec<PairOut>, ContactTally), rc: &mut [Vec3]| {
-                let (out, t) = oc;
-                out.clear();
-                *t = ContactTally::default();
-                THREAD_BATCH.with_borrow_mut(|batch| {
-                    contacts(law, rolling, &v, pc, rc, dt_hist, batch, |_, o| {
-                        t.add_pair(o.ratio);
-                        out.push(o)
-                    })
-                });
-            };
-        if R::HISTORY {
-            pairs
-                .par_chunks_mut(PAR_CHUNK)
-                .zip(chunks.par_iter_mut())
-                .zip(roll.par_chunks_mut(PAR_CHUNK))
-                .for_each(|((pc, oc), rc)| run(pc, oc, rc));
+    segs.resize_with(part.segments(), Default::default);
+    let mut items = Vec::with_capacity(segs.len());
+    let (mut rest, mut rest_roll) = (pairs, roll);
+    for (s, out) in segs.iter_mut().enumerate() {
+        let len = part.bounds[s + 1] - part.bounds[s];
+        let (pc, tail) = std::mem::take(&mut rest).split_at_mut(len);
+        rest = tail;
+        let rc: &mut [Vec3] = if R::HISTORY {
+            let (rc, tail) = std::mem::take(&mut rest_roll).split_at_mut(len);
+            rest_roll = tail;
+            rc
         } else {
-            pairs
-                .par_chunks_mut(PAR_CHUNK)
-                .zip(chunks.par_iter_mut())
-                .for_each(|(pc, oc)| run(pc, oc, &mut []));
-        }
-        for (_, t) in chunks.iter() {
-            merge(tally, t);
-        }
-        scatter_parallel(chunks, acc, threads);
+            &mut []
+        };
+        let own = &part.own[part.bounds[s]..part.bounds[s + 1]];
+        items.push(Segment { pairs: pc, roll: rc, own, out });
+    }
+    let (force, torque) = (&mut p.force, &mut p.torque);
+    let (damping, rates) = (&mut dmp.force, &mut dmp.rates.next);
+    if threads > 1 && items.len() > 1 {
+        let sinks = SharedSinks::new(force, torque, damping, rates);
+        items.into_par_iter().for_each(|seg| {
+            let mut k = &sinks;
+            segment(law, rolling, &v, seg, dt_hist, &mut k)
+        });
+        let mut k = &sinks;
+        deferred(segs, tally, &mut k);
     } else {
-        // one thread: results go to the bodies as they come; the tally is
-        // summed by chunk as with threads
-        let rc: &mut [Vec3] = if R::HISTORY { roll } else { &mut [] };
+        // one thread: one pass in list order, every share added at once (the
+        // order the segments reproduce, so the sums are the same bits), the
+        // tally still summed per segment; through the `&mut` slices, so that
+        // the compiler knows the sums alias nothing the loop reads
+        let mut k = Direct { force, torque, damping, rates };
         THREAD_BATCH.with_borrow_mut(|batch| {
-            for (k, pc) in pairs.chunks_mut(PAR_CHUNK).enumerate() {
-                let rk = if R::HISTORY {
-                    &mut rc[k * PAR_CHUNK..k * PAR_CHUNK + pc.len()]
-                } else {
-                    &mut []
-                };
+            for seg in items {
                 let mut t = ContactTally::default();
-                contacts(law, rolling, &v, pc, rk, dt_hist, batch, |_, o| {
+                contacts(law, rolling, &v, seg.pairs, seg.roll, dt_hist, batch, |_, o| {
                     t.add_pair(o.ratio);
-                    scatter(&o, acc)
+                    // SAFETY: `Direct` is always safe
+                    unsafe {
+                        k.add_a(&o);
+                        k.add_b(&o);
+                    }
                 });
                 merge(tally, &t);
             }
@@ -399,7 +396,7 @@ mod tests {
             }
             let (listed, contacts) = (dem.neighbour_list_info().1, dem.stats().n_contacts);
             assert!(
-                listed >= super::PAR_MIN_PAIRS && contacts > 10_000,
+                listed >= super::partition::MIN_PARALLEL_PAIRS && contacts > 10_000,
                 "{listed} listed, {contacts} contacts"
             );
             let p = dem.particles();
