@@ -2,11 +2,14 @@
 
 For fed screw runs (cases/screw-vertical), whose power never settles into the
 5 % band of the coupler's steady test while the chute floods and drains, the
-flow is judged by mass instead: over the window the monitored mass flow, the
-feed's and the outlet's rates (slopes of their cumulative masses) and the
-change of the particle count are printed, and the window is called steady
-when the three rates agree within --tol (relative to the monitored flow)
-and the hold-up of its first and second halves within the same --tol.
+flow is judged by mass instead: over the window the monitored mass flow and
+the feed's and the outlet's rates (slopes of their cumulative masses) are
+printed, and the window is called steady when the outlet's rate agrees with
+the monitored flow within --tol (relative to it), the hold-up of the
+window's first and second halves agrees within the same --tol, and the feed
+places at least (1 - tol) times the monitored flow. A feed above the flow is
+allowed: the surplus stays in the chute, which floods (an over-fed inlet, so
+that the screw and not the feed sets the flow); "to chute" is feed − outlet.
 
 Usage: python3 scripts/screw_window_means.py RUN_DIR [RUN_DIR ...] [--from T] [--tol 0.1]
 RUN_DIR is a `coupler run --out` folder or a sweep point (point_NNN). One
@@ -40,8 +43,8 @@ def main():
     ap.add_argument("--from", dest="t0", type=float, default=None, help="window start, s (default: the last third)")
     ap.add_argument("--tol", type=float, default=0.1)
     a = ap.parse_args()
-    print("run, window s, mass flow kg/s, feed kg/s, outlet kg/s, hold-up kg (1st/2nd half), axial m/s, "
-          "swirl m/s, power W, max wear m (end), steady")
+    print("run, window s, mass flow kg/s, feed kg/s, outlet kg/s, to chute kg/s, hold-up kg (1st/2nd half), "
+          "axial m/s, swirl m/s, power W, max wear m (end), steady")
     for run in a.runs:
         rows = rows_of(run)
         t_end = rows[-1]["time"]
@@ -55,8 +58,9 @@ def main():
         out = rate(w, "dem.outlet0_mass") if "dem.outlet0_mass" in w[0] else float("nan")
         h1, h2 = mean(w[:half], "dem.screw_holdup_mass"), mean(w[half:], "dem.screw_holdup_mass")
         q = m["screw_mass_flow"]
-        steady = all(abs(x - q) <= a.tol * q for x in (feed, out)) and abs(h2 - h1) <= a.tol * 0.5 * (h1 + h2)
-        print(f"{run}, {w[0]['time']:.2f}-{t_end:.2f}, {q:.3f}, {feed:.3f}, {out:.3f}, {h1:.3f}/{h2:.3f}, "
+        steady = (abs(out - q) <= a.tol * q and feed >= (1.0 - a.tol) * q
+                  and abs(h2 - h1) <= a.tol * 0.5 * (h1 + h2))
+        print(f"{run}, {w[0]['time']:.2f}-{t_end:.2f}, {q:.3f}, {feed:.3f}, {out:.3f}, {feed - out:.3f}, {h1:.3f}/{h2:.3f}, "
               f"{m['screw_axial_velocity']:.3f}, {m['screw_swirl_velocity']:.3f}, {m['screw_power']:.1f}, "
               f"{w[-1]['dem.screw_max_wear_depth']:.3e}, {'yes' if steady else 'no'}")
 

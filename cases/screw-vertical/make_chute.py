@@ -1,9 +1,10 @@
 """Writes chute.stl, the side inlet of cases/screw-vertical (and full.toml).
 
-Seed 002 feeds 4 kg/s "declining" at 2 m/s through an inlet of 250 mm but
-does not draw it. Here the inlet is a gravity chute on the +x side of the
-casing (radius R = 0.125 m), open towards the casing window of the case's
-`openings` (z = Z0..Z1, half-angle asin(W / R)):
+Seed 002 feeds 4 kg/s "declining" at 2 m/s through an inlet of 250 mm (its
+table 1: the casing's own diameter) but does not draw it. Here the inlet is a
+gravity chute on the +x side of the casing (radius R = 0.125 m) as wide as the
+casing, open towards the casing window of the case's `openings` (z = Z0..,
+half-angle asin(W / R) = 90°: the whole +x half of the casing):
 
 - floor: a ruled surface from the window's bottom arc (z = Z0 on the
   casing) up and out to x = X_OUT at SLOPE_DEG, so that what lands in the
@@ -16,6 +17,9 @@ casing (radius R = 0.125 m), open towards the casing window of the case's
 
 The floor starts on the casing arc, not on a plane, so that no gap between
 the casing and the floor lets a sphere (r = 6 mm) fall out of the chute.
+The narrower chutes of the earlier runs (README.md): --half-width 0.06 --z0
+0.06 --slope 50 --top 0.40 (a ±28.7° window) and --half-width 0.108253
+(±60°).
 Run: python3 cases/screw-vertical/make_chute.py (the case's chute); the
 options change the shape (--help), for variants written elsewhere (--out).
 """
@@ -24,11 +28,11 @@ import math
 import os
 
 R = 0.125  # casing radius, m
-W = 0.06  # chute half-width, m (window half-angle asin(W / R) = 28.69°)
-Z0 = 0.06  # window bottom, m
+W = R  # chute half-width, m (window half-angle asin(W / R) = 90°)
+Z0 = 0.04  # window bottom, m
 X_OUT = 0.25  # outer wall, m
-Z_TOP = 0.40  # chute top, m
-SLOPE_DEG = 50.0  # floor inclination from the horizontal
+Z_TOP = 0.42  # chute top, m
+SLOPE_DEG = 45.0  # floor inclination from the horizontal
 N_ARC = 12  # floor strips across the chute
 
 
