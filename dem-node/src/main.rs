@@ -15,14 +15,15 @@ mod node_screw;
 
 fn main() {
     // One thread unless RAYON_NUM_THREADS asks for more: only the pair loop
-    // is threaded, and on this 2-core machine two threads gain just 2–4 % on
-    // dem-settle (`scripts/dem-settle-bench --reps 3`, 2026-12-13), less
-    // than a gas node beside it would lose; so threads are opt-in for the
-    // DEM node. The results are bit-identical either way. The node runs
-    // inside the pool, so that the stepping thread is a worker and does a
-    // share of each parallel loop itself (one thread to wake, not two, and
-    // its share of the particles stays in its own cache): in one A/B run
-    // this alone took 2 threads from 0.97 to 1.08 of the same build's one.
+    // is threaded, and on this 2-core machine two threads gained 2–9 % on
+    // dem-settle (medians of two `scripts/dem-settle-bench --reps 3` runs,
+    // 2026-12-13), while a coupled run's gas node wants a core of its own;
+    // so threads are opt-in for the DEM node. The results are bit-identical
+    // either way. The node runs inside the pool, so that the stepping thread
+    // is a worker and does a share of each parallel loop itself (one thread
+    // to wake, not two, and its share of the particles stays in its own
+    // cache): in one A/B run this alone took 2 threads from 0.97 to 1.08 of
+    // the same build's one.
     let threads = std::env::var("RAYON_NUM_THREADS").ok().and_then(|v| v.parse::<usize>().ok()).filter(|&n| n > 0).unwrap_or(1);
     match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
         Ok(pool) => pool.install(|| node::node_main("dem-node", Role::Dem, build)),
