@@ -14,7 +14,8 @@ use crate::stats::ContactTally;
 /// histories (empty unless kept) and where its kept shares and tally go.
 pub(super) struct Segment<'a> {
     pub pairs: &'a mut [ListedPair],
-    /// per pair: which of its bodies this segment owns ([`Partition::own`])
+    /// per pair: which of its bodies this segment owns
+    /// ([`super::partition::Partition::own`])
     pub own: &'a [u8],
     pub roll: &'a mut [Vec3],
     pub out: &'a mut (Vec<Share>, ContactTally),
