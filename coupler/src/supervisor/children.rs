@@ -110,14 +110,17 @@ impl Children {
         }
     }
 
-    /// The node that has died, with a description of how. When both have
-    /// exited, the one that did not exit with "peer died" (code 4) is the
-    /// cause: the other only noticed its death.
+    /// The node that has died, with a description of how. When both are
+    /// gone, the one that did not exit with "peer died" (code 4) is the
+    /// cause: the other only noticed its death. An external node that is gone
+    /// is never the one that noticed (it cannot say; our own child can).
     pub fn first_dead(&mut self) -> Option<(Role, String)> {
         let roles: Vec<Role> = self.nodes.iter().map(|n| n.role).chain(self.external.iter().map(|e| e.0)).collect();
         let dead: Vec<Role> = roles.into_iter().filter(|&r| !self.alive(r)).collect();
-        let noticed = |n: &Node| n.exited.and_then(|s| s.code()) == Some(crate::exit::PEER_DIED);
-        let cause = dead.iter().copied().find(|&r| self.nodes.iter().any(|n| n.role == r && !noticed(n))).or(dead.first().copied())?;
+        let noticed = |r: Role| {
+            self.nodes.iter().any(|n| n.role == r && n.exited.and_then(|s| s.code()) == Some(crate::exit::PEER_DIED))
+        };
+        let cause = dead.iter().copied().find(|&r| !noticed(r)).or(dead.first().copied())?;
         Some((cause, self.describe(cause)))
     }
 
@@ -202,5 +205,43 @@ pub fn describe_status(s: ExitStatus) -> String {
         format!("killed by signal {sig}{name}")
     } else {
         "ended".into()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A child that exited with "peer died" (code 4) and a dead external
+    /// node: the external one is the cause. (It used to be the child, the
+    /// first dead role, whenever the child exited before the coupler looked:
+    /// `a_dead_external_gas_node_is_noticed` then failed now and then.)
+    #[test]
+    fn a_child_that_noticed_a_dead_external_node_is_not_the_cause() {
+        let mut gone = Command::new("true").spawn().unwrap();
+        let gone_pid = gone.id();
+        gone.wait().unwrap();
+        let child = Command::new("sh").args(["-c", "exit 4"]).spawn().unwrap();
+        let mut c = Children::default();
+        c.nodes.push(Node { role: Role::Dem, child, exited: None, log: PathBuf::new() });
+        c.expect_external(Role::Gas);
+        c.adopt(Role::Gas, gone_pid);
+        assert!(c.wait_all(Duration::from_secs(10)), "the child exits");
+        let (role, how) = c.first_dead().expect("two nodes are gone");
+        assert_eq!(role, Role::Gas, "{how}");
+        assert!(how.contains("external process"), "{how}");
+    }
+
+    /// Both our own: the one that did not exit with code 4 is the cause.
+    #[test]
+    fn of_two_dead_children_the_one_that_did_not_notice_is_the_cause() {
+        let mut c = Children::default();
+        for (role, code) in [(Role::Dem, 4), (Role::Gas, 3)] {
+            let child = Command::new("sh").args(["-c", &format!("exit {code}")]).spawn().unwrap();
+            c.nodes.push(Node { role, child, exited: None, log: PathBuf::new() });
+        }
+        assert!(c.wait_all(Duration::from_secs(10)));
+        let (role, how) = c.first_dead().unwrap();
+        assert_eq!((role, how.as_str()), (Role::Gas, "exited with code 3"));
     }
 }
