@@ -23,8 +23,17 @@ fn main() {
     // is a worker and does a share of each parallel loop itself (one thread
     // to wake, not two, and its share of the particles stays in its own
     // cache): in one A/B run this alone took 2 threads from 0.97 to 1.08 of
-    // the same build's one.
-    let threads = std::env::var("RAYON_NUM_THREADS").ok().and_then(|v| v.parse::<usize>().ok()).filter(|&n| n > 0).unwrap_or(1);
+    // the one-thread rate of the build without it.
+    let threads = match std::env::var("RAYON_NUM_THREADS") {
+        Err(_) => 1,
+        Ok(v) => match v.trim().parse::<usize>() {
+            Ok(n) if n > 0 => n,
+            _ => {
+                eprintln!("dem-node: RAYON_NUM_THREADS = {v:?} is not a whole number of threads >= 1; running on 1 thread (unset it, or set e.g. RAYON_NUM_THREADS=2)");
+                1
+            }
+        },
+    };
     match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
         Ok(pool) => pool.install(|| node::node_main("dem-node", Role::Dem, build)),
         // no pool (threads could not start): the global one, as it comes
