@@ -10,6 +10,10 @@ window's first and second halves agrees within the same --tol, and the feed
 places at least (1 - tol) times the monitored flow. A feed above the flow is
 allowed: the surplus stays in the chute, which floods (an over-fed inlet, so
 that the screw and not the feed sets the flow); "to chute" is feed − outlet.
+The wear columns are the deepest wear in the case's wear bin (`[dem.screw]
+wear_z`) at the end of the run and its growth rate over the window (the
+slope of its least-squares line), the rate that carries the depth to another
+run length (seed 002 reports its depths at 10 s).
 
 Usage: python3 scripts/screw_window_means.py RUN_DIR [RUN_DIR ...] [--from T] [--tol 0.1]
 RUN_DIR is a `coupler run --out` folder or a sweep point (point_NNN). One
@@ -37,6 +41,15 @@ def rate(rows, key):
     return (rows[-1][key] - rows[0][key]) / (rows[-1]["time"] - rows[0]["time"])
 
 
+def slope(rows, key):
+    """Least-squares slope of a column against time over the window."""
+    n = len(rows)
+    mt = sum(r["time"] for r in rows) / n
+    mv = sum(r[key] for r in rows) / n
+    sxx = sum((r["time"] - mt) ** 2 for r in rows)
+    return sum((r["time"] - mt) * (r[key] - mv) for r in rows) / sxx
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("runs", nargs="+")
@@ -44,7 +57,7 @@ def main():
     ap.add_argument("--tol", type=float, default=0.1)
     a = ap.parse_args()
     print("run, window s, mass flow kg/s, feed kg/s, outlet kg/s, to chute kg/s, hold-up kg (1st/2nd half), "
-          "axial m/s, swirl m/s, power W, max wear m (end), steady")
+          "axial m/s, swirl m/s, power W, max wear m (end), max wear rate m/s (window), steady")
     for run in a.runs:
         rows = rows_of(run)
         t_end = rows[-1]["time"]
@@ -62,7 +75,8 @@ def main():
                   and abs(h2 - h1) <= a.tol * 0.5 * (h1 + h2))
         print(f"{run}, {w[0]['time']:.2f}-{t_end:.2f}, {q:.3f}, {feed:.3f}, {out:.3f}, {feed - out:.3f}, {h1:.3f}/{h2:.3f}, "
               f"{m['screw_axial_velocity']:.3f}, {m['screw_swirl_velocity']:.3f}, {m['screw_power']:.1f}, "
-              f"{w[-1]['dem.screw_max_wear_depth']:.3e}, {'yes' if steady else 'no'}")
+              f"{w[-1]['dem.screw_max_wear_depth']:.3e}, {slope(w, 'dem.screw_max_wear_depth'):.3e}, "
+              f"{'yes' if steady else 'no'}")
 
 
 if __name__ == "__main__":

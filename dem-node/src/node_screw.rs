@@ -6,10 +6,10 @@
 use anyhow::{Context, Result};
 use coupler::case::{self, Case};
 use dem_node::geometry::casing::{casing_mesh, CasingGeometry, Opening};
-use dem_node::geometry::screw::{conveying_axis, screw_mesh, ScrewGeometry};
+use dem_node::geometry::screw::{blade, conveying_axis, screw_mesh, ScrewGeometry};
 use dem_node::geometry::stl::write_binary_stl;
 use dem_node::geometry::{MeshMotion, TriangleMesh};
-use dem_node::screw_monitors::{wear_depths, ScrewFrame};
+use dem_node::screw_monitors::{wear_depths, wear_in_bin, ScrewFrame};
 use dem_node::sizes::SizeDistribution;
 use dem_node::{Dem, DemParams, Particles, Vec3};
 use std::path::Path;
@@ -20,7 +20,11 @@ pub struct ScrewNode {
     /// Index of the screw's mesh in `params.meshes`.
     mesh: usize,
     triangles: Vec<[Vec3; 3]>,
+    /// The blade's triangles are `triangles[..blade]`; the shaft's follow.
+    blade: usize,
     wear_constant: f64,
+    /// Axial range of the wear monitors' bin (`[dem.screw] wear_z`).
+    wear_z: [f64; 2],
     /// A single-pitch slice: the domain is periodic along the axis.
     periodic: bool,
 }
@@ -51,6 +55,8 @@ pub fn build(c: &Case, out: &Path, prm: &mut DemParams, parts: &mut Particles) -
     let Some(s) = &c.dem.screw else { return Ok(None) };
     let g = geometry(s);
     let tris = screw_mesh(&g).context("dem.screw")?;
+    // screw_mesh is the blade followed by the shaft
+    let n_blade = blade(&g, false).len();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let write = |name: &str, t: &[[Vec3; 3]]| {
         let path = out.join(name);
@@ -95,7 +101,7 @@ pub fn build(c: &Case, out: &Path, prm: &mut DemParams, parts: &mut Particles) -
             parts.push(p.pos[i], p.vel[i], p.radius[i], d);
         }
     }
-    Ok(Some(ScrewNode { frame, mesh, triangles: tris, wear_constant: s.wear_constant, periodic: s.periodic }))
+    Ok(Some(ScrewNode { frame, mesh, triangles: tris, blade: n_blade, wear_constant: s.wear_constant, wear_z: s.wear_z, periodic: s.periodic }))
 }
 
 impl ScrewNode {
@@ -113,19 +119,21 @@ impl ScrewNode {
         let load = dem.mesh_loads()[self.mesh];
         let s = self.frame.sample(dem.particles(), &load);
         let depth = wear_depths(&self.triangles, dem.mesh_wear_work(self.mesh), self.wear_constant);
-        let max = depth.iter().copied().fold(0.0, f64::max);
-        let mean = depth.iter().sum::<f64>() / depth.len().max(1) as f64;
+        let (max, mean) = wear_in_bin(&self.triangles, &depth, self.blade, self.wear_z);
         vec![s.mass_flow, s.holdup_mass, s.particles as f64, s.mean_speed, s.mean_axial, s.mean_swirl, s.residence_time, s.torque, s.power, max, mean]
     }
 
     /// `screw_wear.csv`: the wear depth of each screw triangle at its
-    /// centroid (at t = 0, in the screw's own frame) [m].
+    /// centroid (at t = 0, in the screw's own frame) [m], the part it
+    /// belongs to (blade or shaft) and whether it is in the wear bin.
     pub fn write_wear(&self, dem: &Dem, path: &Path) -> Result<(), String> {
         let depth = wear_depths(&self.triangles, dem.mesh_wear_work(self.mesh), self.wear_constant);
-        let mut text = String::from("triangle,x,y,z,wear_depth\n");
+        let mut text = String::from("triangle,x,y,z,part,in_bin,wear_depth\n");
         for (k, (t, d)) in self.triangles.iter().zip(&depth).enumerate() {
             let c = (t[0] + t[1] + t[2]) / 3.0;
-            text += &format!("{k},{},{},{},{d}\n", c.x, c.y, c.z);
+            let part = if k < self.blade { "blade" } else { "shaft" };
+            let in_bin = k < self.blade && c.z >= self.wear_z[0] && c.z <= self.wear_z[1];
+            text += &format!("{k},{},{},{},{part},{},{d}\n", c.x, c.y, c.z, in_bin as u8);
         }
         std::fs::write(path, text).map_err(|e| format!("writing {}: {e}", path.display()))
     }
@@ -154,6 +162,9 @@ mod tests {
         // screw and casing, after the chute of [[dem.meshes]] (added later by main)
         assert_eq!(prm.meshes.len(), 2);
         assert_eq!(node.mesh, 0);
+        // the wear bin is the monitoring area, on the blade only
+        assert_eq!(node.wear_z, c.dem.screw.as_ref().unwrap().monitor_z);
+        assert!(node.blade > 0 && node.blade < node.triangles.len());
         assert!(parts.len() > 1000, "fill of {} spheres", parts.len());
         assert!(parts.radius.iter().all(|&r| r == c.dem.particle.radius));
     }

@@ -121,6 +121,26 @@ pub fn wear_depths(triangles: &[[Vec3; 3]], work: &[f64], k: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Maximum and mean wear depth [m] over a bin of the blade: the triangles
+/// `triangles[..blade]` (the blade's; the shaft's follow) whose centroid
+/// lies in `z_range` along z (the screw's axis). This is EDEM's "geometry
+/// bin" that seed 002 (§2, fig. 1) places in its monitoring area: away from
+/// the inlet, where particles pinched between the blade tips and the edge of
+/// the casing's window wear a few triangles far more than the conveying
+/// does. (0, 0) for an empty bin.
+pub fn wear_in_bin(triangles: &[[Vec3; 3]], depth: &[f64], blade: usize, z_range: [f64; 2]) -> (f64, f64) {
+    let (mut max, mut sum, mut n) = (0.0f64, 0.0, 0usize);
+    for (t, d) in triangles.iter().zip(depth).take(blade) {
+        let z = (t[0].z + t[1].z + t[2].z) / 3.0;
+        if z >= z_range[0] && z <= z_range[1] {
+            max = max.max(*d);
+            sum += d;
+            n += 1;
+        }
+    }
+    (max, if n > 0 { sum / n as f64 } else { 0.0 })
+}
+
 impl Dem {
     /// Archard sliding work per triangle of mesh `k` (in the order of
     /// `params.meshes`) since the start of the run [J].
@@ -202,6 +222,18 @@ mod tests {
         ]];
         let d = wear_depths(&t, &[3.0], 1e-12);
         assert!((d[0] - 1e-12 * 3.0 / 1e-4).abs() < 1e-24);
+    }
+
+    #[test]
+    fn the_wear_bin_takes_blade_triangles_with_their_centroid_inside() {
+        let at = |z0: f64, z1: f64| [Vec3::new(0.0, 0.0, z0), Vec3::new(1.0, 0.0, z0), Vec3::new(0.0, 1.0, z1)];
+        // centroids at z = 0.1, 0.2, 0.3 (blade) and 0.2 (shaft)
+        let t = [at(0.1, 0.1), at(0.15, 0.3), at(0.3, 0.3), at(0.2, 0.2)];
+        let depth = [5.0, 1.0, 3.0, 9.0];
+        assert_eq!(wear_in_bin(&t, &depth, 3, [0.15, 0.35]), (3.0, 2.0));
+        // the deepest blade triangle (z = 0.1) and the shaft's stay out
+        assert_eq!(wear_in_bin(&t, &depth, 3, [0.0, 1.0]), (5.0, 3.0));
+        assert_eq!(wear_in_bin(&t, &depth, 3, [0.5, 0.6]), (0.0, 0.0));
     }
 }
 

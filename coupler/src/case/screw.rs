@@ -49,6 +49,10 @@ pub struct RawScrew {
     pub wear_constant: Option<f64>,
     /// Axial range of the monitor region (flow, speeds, hold-up), default the blade.
     pub monitor_z: Option<[f64; 2]>,
+    /// Axial range of the wear monitors' bin: blade triangles whose centroid
+    /// lies in it (EDEM's "geometry bin"; seed 002 places it in the
+    /// monitoring area), default `monitor_z`.
+    pub wear_z: Option<[f64; 2]>,
     pub fill: Option<RawScrewFill>,
 }
 
@@ -117,6 +121,8 @@ pub struct Screw {
     pub inclination_deg: Option<f64>,
     pub wear_constant: f64,
     pub monitor_z: [f64; 2],
+    /// Axial range of the blade triangles the wear monitors report.
+    pub wear_z: [f64; 2],
     pub fill: Option<ScrewFill>,
 }
 
@@ -240,6 +246,10 @@ pub fn validate(s: &RawScrew, domain: ([f64; 3], [f64; 3]), e: &mut Errors) -> S
     let inclination_deg = s.inclination_deg.map(|_| e.in_range(s.inclination_deg, &k("inclination_deg"), -90.0, 90.0, None));
     let wear_constant = e.in_range(s.wear_constant, &k("wear_constant"), 0.0, 1e-3, Some(0.0));
     let monitor_z = range(s.monitor_z, "monitor_z", blade_z, e);
+    let wear_z = range(s.wear_z, "wear_z", monitor_z, e);
+    if !(wear_z[0] < blade_z[1] && wear_z[1] > blade_z[0]) {
+        e.bad(&k("wear_z"), format!("{wear_z:?}"), &format!("a range that overlaps the blade's z extent [{}, {}] m", blade_z[0], blade_z[1]));
+    }
     let (lo, hi) = domain;
     let rc = 0.5 * casing_diameter;
     let fits = origin[0] - rc >= lo[0] && origin[0] + rc <= hi[0] && origin[1] - rc >= lo[1] && origin[1] + rc <= hi[1];
@@ -254,7 +264,7 @@ pub fn validate(s: &RawScrew, domain: ([f64; 3], [f64; 3]), e: &mut Errors) -> S
         e.bad(&k("periodic"), format!("domain z {} .. {}", lo[2], hi[2]), &format!("a DEM domain from origin.z to origin.z + pitch ({} .. {} m): the slice's periodic axis is z", blade_z[0], blade_z[1]));
     }
     let fill = s.fill.as_ref().map(|f| fill(f, e));
-    Screw { outer_diameter, shaft_diameter, pitch, blade_thickness, turns, flights, rpm, origin, periodic, shaft_extension, casing_diameter, casing, segments_per_turn, radial_segments, inclination_deg, wear_constant, monitor_z, fill }
+    Screw { outer_diameter, shaft_diameter, pitch, blade_thickness, turns, flights, rpm, origin, periodic, shaft_extension, casing_diameter, casing, segments_per_turn, radial_segments, inclination_deg, wear_constant, monitor_z, wear_z, fill }
 }
 
 fn fill(f: &RawScrewFill, e: &mut Errors) -> ScrewFill {
@@ -317,5 +327,17 @@ SCREW
         assert!(m.contains("rpmm"), "{m}");
         let m = parse("clearance = 0.03").unwrap_err();
         assert!(m.contains("dem.screw.origin") && m.contains("fits the DEM domain"), "{m}");
+        let m = parse("clearance = 0.001\nwear_z = [0.05, 0.04]").unwrap_err();
+        assert!(m.contains("dem.screw.wear_z") && m.contains("z_min < z_max"), "{m}");
+        let m = parse("clearance = 0.001\nwear_z = [0.05, 0.09]").unwrap_err();
+        assert!(m.contains("dem.screw.wear_z") && m.contains("overlaps the blade"), "{m}");
+    }
+
+    #[test]
+    fn the_wear_bin_defaults_to_the_monitor_region() {
+        let s = parse("clearance = 0.001\nmonitor_z = [0.01, 0.03]\nfill = { level = 0.3 }").unwrap().dem.screw.unwrap();
+        assert_eq!(s.wear_z, [0.01, 0.03]);
+        let s = parse("clearance = 0.001\nwear_z = [0.02, 0.03]\nfill = { level = 0.3 }").unwrap().dem.screw.unwrap();
+        assert_eq!((s.monitor_z, s.wear_z), ([0.0, 0.038], [0.02, 0.03]));
     }
 }

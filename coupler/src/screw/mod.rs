@@ -62,6 +62,24 @@ fn turn_means(t: &[f64], v: &[f64], period: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Least-squares slope of `v` against `t` over t0 < t ≤ t1 (NaN with fewer
+/// than two samples there): the wear rate of the steady span, m/s, which
+/// carries a depth from this run's length to the seed's (10 s).
+fn slope(t: &[f64], v: &[f64], t0: f64, t1: f64) -> f64 {
+    let sel: Vec<(f64, f64)> = t.iter().zip(v).filter(|(ti, x)| **ti > t0 && **ti <= t1 && x.is_finite()).map(|(a, b)| (*a, *b)).collect();
+    let n = sel.len() as f64;
+    if sel.len() < 2 {
+        return f64::NAN;
+    }
+    let (mt, mv) = (sel.iter().map(|p| p.0).sum::<f64>() / n, sel.iter().map(|p| p.1).sum::<f64>() / n);
+    let (sxy, sxx) = sel.iter().fold((0.0, 0.0), |(a, b), (x, y)| (a + (x - mt) * (y - mv), b + (x - mt) * (x - mt)));
+    if sxx > 0.0 {
+        sxy / sxx
+    } else {
+        f64::NAN
+    }
+}
+
 /// The `"screw"` block of `summary.json`, or None for a case without a screw.
 pub fn summary(case: &Case, series: &Series) -> Result<Option<Value>, String> {
     let Some(s) = &case.dem.screw else { return Ok(None) };
@@ -116,6 +134,7 @@ pub fn summary(case: &Case, series: &Series) -> Result<Option<Value>, String> {
         "steady_to_s": t1,
         "means": means,
         "final_max_wear_depth": num(last("screw_max_wear_depth")),
+        "max_wear_rate": num(slope(&t, &series.column("dem.screw_max_wear_depth")?, t0, t1 + 1e-9 * period)),
         "theory": theory,
     })))
 }
@@ -143,12 +162,13 @@ pub fn print(b: &Value) {
     );
     let th = &b["theory"];
     println!(
-        "screw theory: axial velocity (seed 002 eqs 11–12) {} m/s with μ_t = μ_pw, {} m/s with μ_t = 0.3; max throughput (seed 001) {} kg/s, hold-up at nut speed {} kg/s; final max wear depth {} m",
+        "screw theory: axial velocity (seed 002 eqs 11–12) {} m/s with μ_t = μ_pw, {} m/s with μ_t = 0.3; max throughput (seed 001) {} kg/s, hold-up at nut speed {} kg/s; final max wear depth {} m (in the wear bin), growing {} m/s over the steady span",
         f(&th["vertical_axial_velocity_mu_pw"]),
         f(&th["vertical_axial_velocity_mu_0.3"]),
         f(&th["max_throughput"]),
         f(&th["nut_throughput"]),
         f(&b["final_max_wear_depth"]),
+        f(&b["max_wear_rate"]),
     );
 }
 
@@ -168,5 +188,9 @@ mod tests {
         let t: Vec<f64> = (1..=8).map(|k| k as f64 * 0.25).collect();
         let v: Vec<f64> = (1..=8).map(|k| k as f64).collect();
         assert_eq!(turn_means(&t, &v, 1.0), vec![2.5, 6.5]);
+        // v = 3 t + 1: slope 3 over any span with two samples, NaN with one
+        let w: Vec<f64> = t.iter().map(|x| 3.0 * x + 1.0).collect();
+        assert!((slope(&t, &w, 0.5, 2.0) - 3.0).abs() < 1e-12);
+        assert!(slope(&t, &w, 1.9, 2.0).is_nan());
     }
 }

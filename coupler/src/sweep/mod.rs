@@ -108,6 +108,7 @@ fn figures(out: &Path) -> Vec<(String, String)> {
             }
         }
         f.push(("screw.final_max_wear_depth".into(), sc["final_max_wear_depth"].to_string()));
+        f.push(("screw.max_wear_rate".into(), sc["max_wear_rate"].to_string()));
     }
     if let Some(m) = s["metrics"].as_object() {
         f.extend(m.iter().map(|(k, v)| (format!("metric.{k}"), v["value"].to_string())));
