@@ -36,7 +36,6 @@ use crate::contact::dispatch::PairModel;
 use crate::coupling::{
     self, CouplingGrid, FieldScratch, GasFrozen, ParticleFields, StepVoidage, OUTSIDE,
 };
-use crate::drag;
 use crate::error::DemError;
 use crate::geometry::mesh::{Candidate, MeshLoad, MeshState};
 use crate::geometry::mesh_forces::mesh_forces;
@@ -47,6 +46,7 @@ use crate::particles::{sphere_volume, Particles};
 use crate::stats::{ContactTally, Stats};
 use crate::walls::{add_wall_forces, WallHistory};
 
+mod kick;
 mod per_particle;
 mod periodic;
 mod reorder;
@@ -183,17 +183,24 @@ impl Dem {
             self.step_voidage.check(&f)?;
             self.pcell.copy_from_slice(self.step_voidage.cells());
         }
-        // first half kick and drift in one pass over the particles
-        self.kick(0.5 * dt, fluid, Some(dt));
+        // first half kick, drift and the dampers' prediction in one pass
+        // over the particles (`solver/kick.rs`)
+        let n = self.p.len();
+        let screen = self.kick_drift(0.5 * dt, fluid, dt);
         self.wrap_periodic();
         self.run_outlets()?;
-        check_state(&self.params, &self.p)?;
+        if !screen.clean(&self.params.domain_min, &self.params.domain_max) {
+            check_state(&self.params, &self.p)?;
+        }
         if let (Some(_), Some(g)) = (fluid, &self.grid) {
             coupling::locate(g, &self.p.pos, &mut self.pcell);
         }
-        self.dampers.predict(&self.p, &self.inv_mass);
+        if self.p.len() != n {
+            // outlets removed spheres: predict again, by the new indices
+            self.dampers.predict(&self.p, &self.inv_mass);
+        }
         self.compute_forces(dt);
-        self.kick(0.5 * dt, fluid, None);
+        self.kick(0.5 * dt, fluid);
         self.time += dt;
         self.steps += 1;
         Ok(())
@@ -302,38 +309,6 @@ impl Dem {
         Ok(Some((fluid, gas)))
     }
 
-    /// Half kick of length `h` (see the module doc for the implicit drag),
-    /// followed for each particle by the drift x ← x + `drift` v when given
-    /// (the same arithmetic as a separate loop, one pass less over the
-    /// arrays). The voidage was checked at the start of the step.
-    fn kick(&mut self, h: f64, fluid: Option<(FluidProps, &GasFrozen)>, drift: Option<f64>) {
-        let p = &mut self.p;
-        for i in 0..p.vel.len() {
-            let inv_m = self.inv_mass[i];
-            let mut a = p.force[i] * inv_m;
-            let mut v = p.vel[i];
-            match fluid {
-                Some((f, gas)) if self.pcell[i] != OUTSIDE => {
-                    let c = self.pcell[i] as usize;
-                    let u_g = gas.velocity[c];
-                    let eps = self.step_voidage.voidage(c);
-                    let slip = (u_g - v).norm();
-                    let d = 2.0 * p.radius[i];
-                    let beta = drag::beta_p(f.drag, f.density, f.viscosity, d, eps, slip);
-                    a -= gas.pressure_gradient[c] * (self.volume[i] * inv_m);
-                    let bm = beta * inv_m;
-                    v = (v + (a + u_g * bm) * h) / (1.0 + h * bm);
-                }
-                _ => v += a * h,
-            }
-            p.vel[i] = v;
-            p.omega[i] += p.torque[i] * (self.inv_inertia[i] * h);
-            if let Some(dt) = drift {
-                p.pos[i] += v * dt;
-            }
-        }
-    }
-
     /// Gravity plus all contact forces and torques at the current state;
     /// tangential histories advance by the slip over `dt_hist` (0 for the
     /// initial evaluation).
@@ -346,10 +321,17 @@ impl Dem {
             }
             self.list.rebuild(&self.p.pos, &self.p.radius);
         }
+        // gravity, and the sums the contacts add to, in one pass (the dampers'
+        // `begin`, fused: nothing before the contact loops reads them)
         let p = &mut self.p;
-        for i in 0..p.pos.len() {
-            p.force[i] = g * p.mass[i];
-            p.torque[i] = Vec3::zeros();
+        let n = p.pos.len();
+        let (force, torque, mass) = (&mut p.force[..n], &mut p.torque[..n], &p.mass[..n]);
+        let (dforce, rates) = (&mut self.dampers.force[..n], &mut self.dampers.rates.next[..n]);
+        for i in 0..n {
+            force[i] = g * mass[i];
+            torque[i] = Vec3::zeros();
+            dforce[i] = Vec3::zeros();
+            rates[i] = [0.0; 2];
         }
         if rebuilt {
             self.wall_history
@@ -365,7 +347,6 @@ impl Dem {
         self.cylinders.update(t, rebuilt, &p.pos, &p.radius, skin);
         let mut tally = ContactTally::default();
         let (inv_m, inv_i, dmp) = (&self.inv_mass, &self.inv_inertia, &mut self.dampers);
-        dmp.begin();
         let list = &mut self.list;
         // one dispatch per pair kind and evaluation; the loops are generic
         crate::with_pair_model!(self.pp, law, roll, {

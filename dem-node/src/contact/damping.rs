@@ -136,12 +136,6 @@ impl Dampers {
         }
     }
 
-    /// Start a force evaluation.
-    pub fn begin(&mut self) {
-        self.force.fill(Vec3::zeros());
-        self.rates.begin();
-    }
-
     /// Context of a contact with compliances [normal, slip] and rate bound.
     #[inline(always)]
     pub fn context(&self, compliance: [f64; 2], rate_bound: [f64; 2]) -> DamperContext {
