@@ -46,6 +46,8 @@ pub mod solver;
 pub mod state_csv;
 pub mod stats;
 pub mod walls;
+#[cfg(test)]
+mod test_params;
 
 #[cfg(test)]
 mod validation;

@@ -352,7 +352,7 @@ fn finish<R: RollingLaw>(
 
 #[cfg(test)]
 mod tests {
-    use crate::params::{ContactPair, DemParams, Material, PlaneWall, Vec3};
+    use crate::params::{PlaneWall, Vec3};
     use crate::particles::Particles;
     use crate::solver::Dem;
 
@@ -367,24 +367,11 @@ mod tests {
             // a little shear so that the tangential springs work
             p.push(x, Vec3::new(0.01 * l as f64, 0.0, 0.0), r, 2500.0);
         }
-        let mat = Material {
-            density: 2500.0,
-            young: 5e6,
-            poisson: 0.3,
-        };
-        let params = DemParams {
-            dt: 1e-5,
-            gravity: Vec3::new(0.0, 0.0, -9.81),
-            particle: mat,
-            wall: mat,
-            particle_particle: ContactPair::hertz(0.5, 0.5),
-            particle_wall: ContactPair::hertz(0.5, 0.5),
-            walls: vec![PlaneWall::new(Vec3::zeros(), Vec3::z())],
-            meshes: Vec::new(),
-            domain_min: Vec3::repeat(-0.01),
-            domain_max: Vec3::repeat(0.05),
-            fluid: None,
-        };
+        let params = crate::test_params::settle(
+            vec![PlaneWall::new(Vec3::zeros(), Vec3::z())],
+            Vec3::repeat(-0.01),
+            Vec3::repeat(0.05),
+        );
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()

@@ -176,7 +176,7 @@ fn parallel(n: usize) -> bool {
 mod tests {
     use super::DriftScreen;
     use crate::error::DemError;
-    use crate::params::{ContactPair, DemParams, Material, PlaneWall, Vec3};
+    use crate::params::{DemParams, PlaneWall, Vec3};
     use crate::particles::Particles;
     use crate::solver::Dem;
 
@@ -186,21 +186,12 @@ mod tests {
         p.push(Vec3::new(0.010, 0.01, 0.00099), Vec3::new(0.1, 0.0, -0.2), 1e-3, 2500.0);
         p.push(Vec3::new(0.0119, 0.01, 0.0011), Vec3::new(-0.1, 0.05, 0.0), 1e-3, 2500.0);
         p.omega[0] = Vec3::new(3.0, -1.0, 2.0);
-        let mat = Material { density: 2500.0, young: 5e6, poisson: 0.3 };
-        let params = DemParams {
-            dt: 1e-5,
-            gravity: Vec3::new(0.0, 0.0, -9.81),
-            particle: mat,
-            wall: mat,
-            particle_particle: ContactPair::hertz(0.5, 0.5),
-            particle_wall: ContactPair::hertz(0.5, 0.5),
-            walls: vec![PlaneWall::new(Vec3::zeros(), Vec3::z())],
-            meshes: Vec::new(),
-            domain_min: Vec3::zeros(),
-            domain_max: Vec3::repeat(0.02),
-            fluid: None,
-        };
-        Dem::new(params, p, None).unwrap()
+        Dem::new(params(0.02), p, None).unwrap()
+    }
+
+    /// The dem-settle material on a floor, in the box 0 … `side` m.
+    fn params(side: f64) -> DemParams {
+        crate::test_params::settle(vec![PlaneWall::new(Vec3::zeros(), Vec3::z())], Vec3::zeros(), Vec3::repeat(side))
     }
 
     #[test]
@@ -233,23 +224,9 @@ mod tests {
             let v = Vec3::new(((k * 7) % 13) as f64 - 6.0, ((k * 5) % 11) as f64 - 5.0, -1.0) * 0.01;
             p.push(x, v, 1e-3, 2500.0);
         }
-        let mat = Material { density: 2500.0, young: 5e6, poisson: 0.3 };
-        let params = DemParams {
-            dt: 1e-5,
-            gravity: Vec3::new(0.0, 0.0, -9.81),
-            particle: mat,
-            wall: mat,
-            particle_particle: ContactPair::hertz(0.5, 0.5),
-            particle_wall: ContactPair::hertz(0.5, 0.5),
-            walls: vec![PlaneWall::new(Vec3::zeros(), Vec3::z())],
-            meshes: Vec::new(),
-            domain_min: Vec3::zeros(),
-            domain_max: Vec3::repeat(0.06),
-            fluid: None,
-        };
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
-            let mut d = Dem::new(params, p, None).unwrap();
+            let mut d = Dem::new(params(0.06), p, None).unwrap();
             assert!(super::parallel(d.p.len()) == (threads > 1));
             for _ in 0..20 {
                 d.step(None).unwrap();

@@ -1,30 +1,13 @@
 //! Reordering by cell changes indices, not physics.
 
 use crate::checkpoint;
-use crate::params::{ContactPair, DemParams, Material, PlaneWall, Vec3};
+use crate::params::{DemParams, PlaneWall, Vec3};
 use crate::particles::Particles;
 use crate::solver::Dem;
 use crate::state_csv::write_state_csv_ids;
 
 fn params(walls: Vec<PlaneWall>, hi: f64) -> DemParams {
-    let mat = Material {
-        density: 2500.0,
-        young: 5e6,
-        poisson: 0.3,
-    };
-    DemParams {
-        dt: 1e-5,
-        gravity: Vec3::new(0.0, 0.0, -9.81),
-        particle: mat,
-        wall: mat,
-        particle_particle: ContactPair::hertz(0.5, 0.5),
-        particle_wall: ContactPair::hertz(0.5, 0.5),
-        walls,
-        meshes: Vec::new(),
-        domain_min: Vec3::repeat(-0.01),
-        domain_max: Vec3::repeat(hi),
-        fluid: None,
-    }
+    crate::test_params::settle(walls, Vec3::repeat(-0.01), Vec3::repeat(hi))
 }
 
 /// A pressed, sheared simple-cubic lattice of 16³ = 4096 spheres (the
