@@ -6,10 +6,10 @@
 use anyhow::{Context, Result};
 use coupler::case::{self, Case};
 use dem_node::geometry::casing::{casing_mesh, CasingGeometry, Opening};
-use dem_node::geometry::screw::{blade, conveying_axis, screw_mesh, ScrewGeometry};
+use dem_node::geometry::screw::{conveying_axis, screw_mesh_parts, ScrewGeometry};
 use dem_node::geometry::stl::write_binary_stl;
 use dem_node::geometry::{MeshMotion, TriangleMesh};
-use dem_node::screw_monitors::{wear_depths, wear_in_bin, ScrewFrame};
+use dem_node::screw_monitors::{in_wear_bin, wear_depths, wear_in_bin, ScrewFrame};
 use dem_node::sizes::SizeDistribution;
 use dem_node::{Dem, DemParams, Particles, Vec3};
 use std::path::Path;
@@ -54,9 +54,7 @@ pub fn geometry(s: &case::screw::Screw) -> ScrewGeometry {
 pub fn build(c: &Case, out: &Path, prm: &mut DemParams, parts: &mut Particles) -> Result<Option<ScrewNode>> {
     let Some(s) = &c.dem.screw else { return Ok(None) };
     let g = geometry(s);
-    let tris = screw_mesh(&g).context("dem.screw")?;
-    // screw_mesh is the blade followed by the shaft
-    let n_blade = blade(&g, false).len();
+    let (tris, n_blade) = screw_mesh_parts(&g).context("dem.screw")?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let write = |name: &str, t: &[[Vec3; 3]]| {
         let path = out.join(name);
@@ -132,7 +130,7 @@ impl ScrewNode {
         for (k, (t, d)) in self.triangles.iter().zip(&depth).enumerate() {
             let c = (t[0] + t[1] + t[2]) / 3.0;
             let part = if k < self.blade { "blade" } else { "shaft" };
-            let in_bin = k < self.blade && c.z >= self.wear_z[0] && c.z <= self.wear_z[1];
+            let in_bin = k < self.blade && in_wear_bin(t, self.wear_z);
             text += &format!("{k},{},{},{},{part},{},{d}\n", c.x, c.y, c.z, in_bin as u8);
         }
         std::fs::write(path, text).map_err(|e| format!("writing {}: {e}", path.display()))

@@ -131,14 +131,19 @@ pub fn wear_depths(triangles: &[[Vec3; 3]], work: &[f64], k: f64) -> Vec<f64> {
 pub fn wear_in_bin(triangles: &[[Vec3; 3]], depth: &[f64], blade: usize, z_range: [f64; 2]) -> (f64, f64) {
     let (mut max, mut sum, mut n) = (0.0f64, 0.0, 0usize);
     for (t, d) in triangles.iter().zip(depth).take(blade) {
-        let z = (t[0].z + t[1].z + t[2].z) / 3.0;
-        if z >= z_range[0] && z <= z_range[1] {
+        if in_wear_bin(t, z_range) {
             max = max.max(*d);
             sum += d;
             n += 1;
         }
     }
     (max, if n > 0 { sum / n as f64 } else { 0.0 })
+}
+
+/// Whether triangle `t`'s centroid lies in the bin's axial range.
+pub fn in_wear_bin(t: &[Vec3; 3], z_range: [f64; 2]) -> bool {
+    let z = (t[0].z + t[1].z + t[2].z) / 3.0;
+    z >= z_range[0] && z <= z_range[1]
 }
 
 impl Dem {

@@ -300,10 +300,17 @@ pub fn shaft(g: &ScrewGeometry) -> Vec<[Vec3; 3]> {
 
 /// Blade and shaft as one rigid mesh (the rotating part).
 pub fn screw_mesh(g: &ScrewGeometry) -> Result<Vec<[Vec3; 3]>, DemError> {
+    screw_mesh_parts(g).map(|(t, _)| t)
+}
+
+/// [`screw_mesh`] and the number of its first triangles that are the
+/// blade's (the shaft's follow), for monitors of the blade alone.
+pub fn screw_mesh_parts(g: &ScrewGeometry) -> Result<(Vec<[Vec3; 3]>, usize), DemError> {
     g.validate()?;
     let mut out = blade(g, false);
+    let n_blade = out.len();
     out.extend(shaft(g));
-    Ok(out)
+    Ok((out, n_blade))
 }
 
 /// Exact area of one face of a helicoid of pitch S between radii a and b over

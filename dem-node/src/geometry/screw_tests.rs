@@ -178,6 +178,11 @@ fn screw_mesh_has_shaft_and_conveys_upwards() {
     let t = screw_mesh(&g).unwrap();
     // shaft: every vertex at r_s (rings and cap rims) or on the axis (cap centres)
     let s = shaft(&g);
+    // the blade first, then the shaft, and the count of the blade's says so
+    let (parts, n_blade) = screw_mesh_parts(&g).unwrap();
+    assert_eq!(parts, t);
+    assert_eq!(&t[..n_blade], &blade(&g, false)[..]);
+    assert_eq!(&t[n_blade..], &s[..]);
     let axis = Vec3::new(g.origin.x, g.origin.y, 0.0);
     for v in s.iter().flatten() {
         let r = (Vec3::new(v.x, v.y, 0.0) - axis).norm();
