@@ -152,6 +152,15 @@ impl NeighbourList {
                 .all(|(x, r)| self.periodic.image(x - r).norm_squared() <= limit)
     }
 
+    /// [`NeighbourList::due`] from the largest squared displacement since
+    /// the build, `moved2`, measured by the caller (minimum image, against
+    /// [`NeighbourList::x_ref`] of the current particles; infinite if it could
+    /// not be).
+    pub fn due_after(&self, moved2: f64) -> bool {
+        // a NaN displacement rebuilds too (`!(≤)`), as in `due`
+        !self.built || !(moved2 <= 0.25 * self.skin * self.skin)
+    }
+
     /// The particle indices in the order of their cells at `pos`
     /// ([`CellGrid::spatial_order`]).
     pub fn spatial_order(&self, pos: &[Vec3]) -> Vec<u32> {

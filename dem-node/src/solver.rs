@@ -172,7 +172,7 @@ impl Dem {
         self.run_feeds()?;
         if !self.forces_ready {
             self.dampers.vel.copy_from_slice(&self.p.vel);
-            self.compute_forces(0.0);
+            self.compute_forces(0.0, None);
             self.forces_ready = true;
         }
         let dt = self.params.dt;
@@ -185,7 +185,6 @@ impl Dem {
         }
         // first half kick, drift and the dampers' prediction in one pass
         // over the particles (`solver/kick.rs`)
-        let n = self.p.len();
         let screen = self.kick_drift(0.5 * dt, fluid, dt);
         self.wrap_periodic();
         self.run_outlets()?;
@@ -195,11 +194,10 @@ impl Dem {
         if let (Some(_), Some(g)) = (fluid, &self.grid) {
             coupling::locate(g, &self.p.pos, &mut self.pcell);
         }
-        if self.p.len() != n {
-            // outlets removed spheres: predict again, by the new indices
-            self.dampers.predict(&self.p, &self.inv_mass);
-        }
-        self.compute_forces(dt);
+        // outlets may have removed spheres: every per-particle array, the
+        // prediction and the started sums included, kept its entries in
+        // order (`resize.rs`), and the list is then rebuilt
+        self.compute_forces(dt, Some(screen.moved2));
         self.kick(0.5 * dt, fluid);
         self.time += dt;
         self.steps += 1;
@@ -312,26 +310,33 @@ impl Dem {
     /// Gravity plus all contact forces and torques at the current state;
     /// tangential histories advance by the slip over `dt_hist` (0 for the
     /// initial evaluation).
-    fn compute_forces(&mut self, dt_hist: f64) {
-        let g = self.params.gravity;
-        let rebuilt = self.list.due(&self.p.pos);
+    ///
+    /// `drifted`: after the step's first pass (`solver/kick.rs`), the largest
+    /// squared displacement since the list's build it measured; that pass
+    /// also started the sums. `None`: this evaluation does both itself.
+    fn compute_forces(&mut self, dt_hist: f64, drifted: Option<f64>) {
+        let rebuilt = match drifted {
+            Some(moved2) => self.list.due_after(moved2),
+            None => self.list.due(&self.p.pos),
+        };
         if rebuilt {
             if self.reorder_due() {
                 self.reorder_by_cell();
             }
             self.list.rebuild(&self.p.pos, &self.p.radius);
         }
-        // gravity, and the sums the contacts add to, in one pass (the dampers'
-        // `begin`, fused: nothing before the contact loops reads them)
         let p = &mut self.p;
-        let n = p.pos.len();
-        let (force, torque, mass) = (&mut p.force[..n], &mut p.torque[..n], &p.mass[..n]);
-        let (dforce, rates) = (&mut self.dampers.force[..n], &mut self.dampers.rates.next[..n]);
-        for i in 0..n {
-            force[i] = g * mass[i];
-            torque[i] = Vec3::zeros();
-            dforce[i] = Vec3::zeros();
-            rates[i] = [0.0; 2];
+        if drifted.is_none() {
+            // gravity, and the sums the contacts add to (the dampers' `begin`)
+            let (g, n) = (self.params.gravity, p.pos.len());
+            let (force, torque, mass) = (&mut p.force[..n], &mut p.torque[..n], &p.mass[..n]);
+            let (dforce, rates) = (&mut self.dampers.force[..n], &mut self.dampers.rates.next[..n]);
+            for i in 0..n {
+                force[i] = g * mass[i];
+                torque[i] = Vec3::zeros();
+                dforce[i] = Vec3::zeros();
+                rates[i] = [0.0; 2];
+            }
         }
         if rebuilt {
             self.wall_history

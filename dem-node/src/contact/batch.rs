@@ -19,8 +19,12 @@ pub struct ContactBatch {
     pub len: usize,
     // inputs (see `ContactLaw::force`)
     pub delta: [f64; BATCH],
+    /// r_a r_b in, R* = r_a r_b / (r_a + r_b) out
     pub r_star: [f64; BATCH],
-    pub m_star: [f64; BATCH],
+    /// r_a + r_b
+    pub r_sum: [f64; BATCH],
+    /// min(r_a, r_b)
+    pub r_min: [f64; BATCH],
     pub n: [[f64; BATCH]; 3],
     pub vn: [f64; BATCH],
     pub u: [[f64; BATCH]; 3],
@@ -38,6 +42,7 @@ pub struct ContactBatch {
     // the caller's bookkeeping: which pair, lever arms, tally ratio
     pub key: [u32; BATCH],
     pub arm: [[f64; BATCH]; 2],
+    /// δ in, δ / min(r_a, r_b) out (the tally's overlap ratio)
     pub ratio: [f64; BATCH],
 }
 
@@ -49,7 +54,8 @@ impl ContactBatch {
             len: 0,
             delta: z,
             r_star: z,
-            m_star: z,
+            r_sum: z,
+            r_min: z,
             n: [z; 3],
             vn: z,
             u: [z; 3],
@@ -104,6 +110,11 @@ impl ContactBatch {
     #[inline(always)]
     fn evaluate_plain<L: ContactLaw>(&mut self, law: &L, half_dt: f64, dt_slip: f64) {
         for j in 0..self.len.min(BATCH) {
+            // the pair's constants, from the gathered parts (see the fields)
+            let r_star = self.r_star[j] / self.r_sum[j];
+            self.r_star[j] = r_star;
+            let m_star = 1.0 / self.compliance[0][j];
+            self.ratio[j] /= self.r_min[j];
             let ctx = DamperContext {
                 normal_compliance: self.compliance[0][j],
                 slip_compliance: self.compliance[1][j],
@@ -115,8 +126,8 @@ impl ContactBatch {
             let mut xi = Self::get(&self.xi, j);
             let f = law.force(
                 self.delta[j],
-                self.r_star[j],
-                self.m_star[j],
+                r_star,
+                m_star,
                 &n,
                 self.vn[j],
                 &u,

@@ -96,8 +96,8 @@ impl DamperContext {
     pub fn implicit_both(&self, gamma_n: f64, gamma_t: f64) -> ([f64; 2], [f64; 2]) {
         let c_n = gamma_n * self.normal_compliance;
         let c_t = gamma_t * self.slip_compliance;
-        let d_n = 1.0 + self.half_dt * c_n.max(self.rate_bound[0]);
-        let d_t = 1.0 + self.half_dt * c_t.max(self.rate_bound[1]);
+        let d_n = 1.0 + self.half_dt * super::larger(c_n, self.rate_bound[0]);
+        let d_t = 1.0 + self.half_dt * super::larger(c_t, self.rate_bound[1]);
         let inv = 1.0 / (d_n * d_t);
         ([gamma_n * (d_t * inv), gamma_t * (d_n * inv)], [c_n, c_t])
     }

@@ -118,7 +118,7 @@ pub fn hertz_mindlin(
     // repulsion only: the dashpot may reduce the elastic force to zero, not below
     let f_el = 2.0 / 3.0 * s_n * delta;
     let f_n_trial = f_el - gamma_n * vn;
-    let f_n = f_n_trial.max(0.0);
+    let f_n = super::larger(f_n_trial, 0.0);
 
     let s_t = c.st_over_sn * s_n;
     let t = tangential(xi, n, &v_t, dt_slip, s_t, gamma_t, c.friction * f_n);

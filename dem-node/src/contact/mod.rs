@@ -56,6 +56,19 @@ pub trait ContactLaw {
     ) -> ContactForce;
 }
 
+/// The larger of `x` and `y` by one compare: `x` if x > y, else `y`. For
+/// finite numbers it is `f64::max`, whose NaN handling costs two more
+/// instructions per lane in the vectorized loops (x86 `maxpd` is this
+/// select). A NaN `y` comes back as NaN, which the state check then reports.
+#[inline(always)]
+pub fn larger(x: f64, y: f64) -> f64 {
+    if x > y {
+        x
+    } else {
+        y
+    }
+}
+
 /// Rotate a stored tangential vector into the current tangent plane of normal
 /// `n`, keeping its length (the contact frame turns with the pair; keeping the
 /// length keeps the stored elastic energy). Shared by the tangential spring and

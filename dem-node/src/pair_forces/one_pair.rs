@@ -7,7 +7,7 @@
 use super::PairOut;
 use crate::contact::batch::ContactBatch;
 use crate::contact::rolling::{RollingInput, RollingLaw};
-use crate::contact::ContactLaw;
+use crate::contact::{larger, ContactLaw};
 use crate::neighbour_list::ListedPair;
 use crate::params::Vec3;
 use crate::periodic::Periodic;
@@ -110,8 +110,11 @@ pub(super) unsafe fn gather(v: &View, pair: &ListedPair, b: &mut ContactBatch, j
     // the dampers relax the relative motion through both bodies' inertia
     let inv_m_ab = unsafe { at(v.inv_m, a) + at(v.inv_m, c) };
     b.delta[j] = delta;
-    b.r_star[j] = ra * rb / (ra + rb);
-    b.m_star[j] = 1.0 / inv_m_ab;
+    // R* = r_a r_b / (r_a + r_b), m* = 1 / (1/m_a + 1/m_b) and the tally's
+    // δ / min(r_a, r_b): the divisions are left to the batch's vector loop
+    // (`ContactBatch::evaluate`), where four cost what one costs here
+    b.r_star[j] = ra * rb;
+    b.r_sum[j] = ra + rb;
     ContactBatch::set(&mut b.n, j, &n);
     b.vn[j] = unsafe { (at(v.dvel, a) - at(v.dvel, c)).dot(&n) };
     ContactBatch::set(&mut b.u, j, &u);
@@ -119,13 +122,14 @@ pub(super) unsafe fn gather(v: &View, pair: &ListedPair, b: &mut ContactBatch, j
     let (ia, ic) = unsafe { (at(v.inv_i, a), at(v.inv_i, c)) };
     b.compliance[1][j] = inv_m_ab + la * la * ia + lb * lb * ic;
     let (qa, qc) = unsafe { (at(v.rates, a), at(v.rates, c)) };
-    let bound = [qa[0].max(qc[0]), qa[1].max(qc[1])];
+    let bound = [larger(qa[0], qc[0]), larger(qa[1], qc[1])];
     b.bound[0][j] = bound[0];
     b.bound[1][j] = bound[1];
     ContactBatch::set(&mut b.xi, j, &pair.xi);
     b.arm[0][j] = la;
     b.arm[1][j] = lb;
-    b.ratio[j] = delta / ra.min(rb);
+    b.ratio[j] = delta;
+    b.r_min[j] = if ra < rb { ra } else { rb };
 }
 
 /// The [`PairOut`] of batch entry `j` (pair `pair`): stores ξ back, makes the

@@ -4,7 +4,12 @@
 //! instead of four (kick and drift, finiteness, domain, prediction): in a
 //! settled bed of 11 109 spheres those passes cost 4 % of the step's
 //! instructions (cachegrind), and each reads arrays the force loop then
-//! reads again.
+//! reads again. The pass also starts the next force evaluation's sums
+//! (gravity, zero torque, damper force and rates) and measures the largest
+//! displacement since the neighbour list was built, work that ran as two more
+//! sequential passes before the forces: on two threads they were the serial
+//! part, and fused here (on the pool) a settled dem-settle bed ran 200 steps
+//! about 12 % faster (minimum of 30 alternating runs), one thread unchanged.
 //!
 //! The screen: the sum of every position, velocity and spin component is
 //! finite only if each one is (a NaN or ±∞ survives the sum; a finite sum
@@ -31,15 +36,19 @@ pub(super) struct DriftScreen {
     sum: f64,
     lo: Vec3,
     hi: Vec3,
+    /// the largest squared displacement since the neighbour list was built
+    /// (minimum image; infinite when the list must be rebuilt anyway)
+    pub(super) moved2: f64,
 }
 
 impl DriftScreen {
     fn empty() -> Self {
-        Self { sum: 0.0, lo: Vec3::repeat(f64::INFINITY), hi: Vec3::repeat(f64::NEG_INFINITY) }
+        Self { sum: 0.0, lo: Vec3::repeat(f64::INFINITY), hi: Vec3::repeat(f64::NEG_INFINITY), moved2: 0.0 }
     }
 
     fn join(a: Self, b: Self) -> Self {
-        Self { sum: a.sum + b.sum, lo: a.lo.inf(&b.lo), hi: a.hi.sup(&b.hi) }
+        let moved2 = crate::contact::larger(a.moved2, b.moved2);
+        Self { sum: a.sum + b.sum, lo: a.lo.inf(&b.lo), hi: a.hi.sup(&b.hi), moved2 }
     }
 
     /// True when the full state check is certain to pass.
@@ -105,7 +114,10 @@ impl Dem {
 
     /// First half kick of length `h`, the drift x ← x + dt v and the
     /// dampers' prediction v* = v + (dt/2)(F − F_damp)/m, in one pass; the
-    /// screen of the state it leaves (module doc).
+    /// screen of the state it leaves (module doc). The same pass measures
+    /// how far the spheres have moved since the neighbour list was built and
+    /// starts the next force evaluation's sums (gravity, zero torque and
+    /// damper terms): it is the last reader of the old ones.
     pub(super) fn kick_drift(&mut self, h: f64, fluid: Option<(FluidProps, &GasFrozen)>, dt: f64) -> DriftScreen {
         let n = self.p.len();
         if fluid.is_some() {
@@ -117,17 +129,19 @@ impl Dem {
         }
         // without a fluid the kick is done in this pass (loop-invariant test)
         let kick_here = fluid.is_none();
-        let half_dt = self.dampers.half_dt;
+        let (half_dt, g) = (self.dampers.half_dt, self.params.gravity);
+        // the displacement since the list's build, where it has one entry a
+        // sphere (else the list is rebuilt anyway: infinity)
+        let per = *self.list.periodic();
+        let x_ref = Some(&self.list.x_ref[..]).filter(|x| x.len() == n && self.list.built);
         let p = &mut self.p;
-        let (force, torque) = (&p.force[..n], &p.torque[..n]);
-        let (inv_m, inv_i, dforce) = (&self.inv_mass[..n], &self.inv_inertia[..n], &self.dampers.force[..n]);
-        // particles k·CHUNK.. of the four arrays the pass writes
-        let one = |k: usize, pos: &mut [Vec3], vel: &mut [Vec3], omega: &mut [Vec3], dvel: &mut [Vec3]| {
-            let o = k * CHUNK;
-            let m = pos.len();
+        let (inv_m, inv_i, mass) = (&self.inv_mass[..n], &self.inv_inertia[..n], &p.mass[..n]);
+        let one = |o: usize, c: Chunk| {
+            let m = c.pos.len();
+            let Chunk { pos, vel, omega, dvel, force, torque, dforce, rates } = c;
             let (vel, omega, dvel) = (&mut vel[..m], &mut omega[..m], &mut dvel[..m]);
-            let (force, torque) = (&force[o..o + m], &torque[o..o + m]);
-            let (inv_m, inv_i, dforce) = (&inv_m[o..o + m], &inv_i[o..o + m], &dforce[o..o + m]);
+            let (force, torque, dforce, rates) = (&mut force[..m], &mut torque[..m], &mut dforce[..m], &mut rates[..m]);
+            let (inv_m, inv_i, mass) = (&inv_m[o..o + m], &inv_i[o..o + m], &mass[o..o + m]);
             let (mut sum, mut lo, mut hi) = (0.0, [f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
             for i in 0..m {
                 let v = if kick_here { vel[i] + force[i] * inv_m[i] * h } else { vel[i] };
@@ -136,6 +150,10 @@ impl Dem {
                 pos[i] += v * dt;
                 let f = force[i] - dforce[i];
                 dvel[i] = v + f * (inv_m[i] * half_dt);
+                force[i] = g * mass[i];
+                torque[i] = Vec3::zeros();
+                dforce[i] = Vec3::zeros();
+                rates[i] = [0.0; 2];
                 let (x, w) = (pos[i], omega[i]);
                 sum += (x.x + x.y + x.z) + (v.x + v.y + v.z) + (w.x + w.y + w.z);
                 for a in 0..3 {
@@ -143,23 +161,90 @@ impl Dem {
                     hi[a] = hi[a].max(x[a]);
                 }
             }
-            DriftScreen { sum, lo: Vec3::from(lo), hi: Vec3::from(hi) }
+            let moved2 = match x_ref {
+                Some(x_ref) => {
+                    let x_ref = &x_ref[o..o + m];
+                    // a NaN here goes unseen by the compare, but the
+                    // screen's sum then sends the step to the full check
+                    (0..m).map(|i| per.image(pos[i] - x_ref[i]).norm_squared()).fold(0.0, crate::contact::larger)
+                }
+                None => f64::INFINITY,
+            };
+            DriftScreen { sum, lo: Vec3::from(lo), hi: Vec3::from(hi), moved2 }
         };
-        let dvel = &mut self.dampers.vel;
-        if parallel(n) {
+        let chunks = Chunk::split(
+            &mut p.pos,
+            &mut p.vel,
+            &mut p.omega,
+            &mut self.dampers.vel,
+            &mut p.force,
+            &mut p.torque,
+            &mut self.dampers.force,
+            &mut self.dampers.rates.next,
+            if parallel(n) { CHUNK } else { n.max(1) },
+        );
+        if chunks.len() > 1 {
             // each particle's arithmetic is the same on any thread; only the
             // screen's sum is taken in another order, and it is a test only
-            p.pos
-                .par_chunks_mut(CHUNK)
-                .zip(p.vel.par_chunks_mut(CHUNK))
-                .zip(p.omega.par_chunks_mut(CHUNK))
-                .zip(dvel.par_chunks_mut(CHUNK))
+            chunks
+                .into_par_iter()
                 .enumerate()
-                .map(|(k, (((x, v), w), d))| one(k, x, v, w, d))
+                .map(|(k, c)| one(k * CHUNK, c))
                 .reduce(DriftScreen::empty, DriftScreen::join)
         } else {
-            one(0, &mut p.pos[..n], &mut p.vel[..n], &mut p.omega[..n], &mut dvel[..n])
+            chunks.into_iter().map(|c| one(0, c)).fold(DriftScreen::empty(), DriftScreen::join)
         }
+    }
+}
+
+/// The arrays the first pass writes, for particles o … o + len of one task.
+struct Chunk<'a> {
+    pos: &'a mut [Vec3],
+    vel: &'a mut [Vec3],
+    omega: &'a mut [Vec3],
+    dvel: &'a mut [Vec3],
+    force: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+    dforce: &'a mut [Vec3],
+    rates: &'a mut [[f64; 2]],
+}
+
+impl<'a> Chunk<'a> {
+    /// The arrays cut into chunks of `size` particles (all of one length).
+    #[allow(clippy::too_many_arguments)]
+    fn split(
+        pos: &'a mut [Vec3],
+        vel: &'a mut [Vec3],
+        omega: &'a mut [Vec3],
+        dvel: &'a mut [Vec3],
+        force: &'a mut [Vec3],
+        torque: &'a mut [Vec3],
+        dforce: &'a mut [Vec3],
+        rates: &'a mut [[f64; 2]],
+        size: usize,
+    ) -> Vec<Chunk<'a>> {
+        let n = pos.len();
+        let lens = [vel.len(), omega.len(), dvel.len(), force.len(), torque.len(), dforce.len(), rates.len()];
+        assert!(lens.iter().all(|&l| l == n), "first pass: arrays of lengths {lens:?}, not {n}");
+        pos.chunks_mut(size)
+            .zip(vel.chunks_mut(size))
+            .zip(omega.chunks_mut(size))
+            .zip(dvel.chunks_mut(size))
+            .zip(force.chunks_mut(size))
+            .zip(torque.chunks_mut(size))
+            .zip(dforce.chunks_mut(size))
+            .zip(rates.chunks_mut(size))
+            .map(|(((((((pos, vel), omega), dvel), force), torque), dforce), rates)| Chunk {
+                pos,
+                vel,
+                omega,
+                dvel,
+                force,
+                torque,
+                dforce,
+                rates,
+            })
+            .collect()
     }
 }
 
@@ -213,6 +298,33 @@ mod tests {
         assert_eq!(a.dampers.vel, b.dampers.vel);
     }
 
+    /// The first pass leaves the sums of the next evaluation started
+    /// (gravity, zero torque and damper terms) and measures the drift since
+    /// the list's build as `NeighbourList::due` would.
+    #[test]
+    fn the_first_pass_starts_the_sums_and_measures_the_drift() {
+        let mut a = small();
+        for _ in 0..3 {
+            a.step(None).unwrap();
+        }
+        assert!(a.p.torque.iter().any(|t| t.norm() > 0.0) && a.dampers.force.iter().any(|f| f.norm() > 0.0));
+        let screen = a.kick_drift(0.5e-5, None, 1e-5);
+        let g = a.params.gravity;
+        for i in 0..a.p.len() {
+            assert_eq!(a.p.force[i], g * a.p.mass[i]);
+            assert_eq!((a.p.torque[i], a.dampers.force[i], a.dampers.rates.next[i]), (Vec3::zeros(), Vec3::zeros(), [0.0; 2]));
+        }
+        let moved2 = (0..a.p.len()).map(|i| (a.p.pos[i] - a.list.x_ref[i]).norm_squared()).fold(0.0, f64::max);
+        assert!(moved2 > 0.0);
+        assert_eq!(screen.moved2, moved2);
+        assert_eq!(a.list.due_after(moved2), a.list.due(&a.p.pos));
+        // past half the skin it is due, as by `due`
+        let far = a.list.skin();
+        a.p.pos[1].x += far;
+        assert!(a.list.due(&a.p.pos) && a.list.due_after(far * far));
+        assert!(a.list.due_after(f64::NAN) && a.list.due_after(f64::INFINITY));
+    }
+
     /// A lattice of spheres with random-ish velocities, enough for the
     /// parallel kicks (≥ 4 chunks), 20 steps on a pool of `threads`.
     fn lattice_on(threads: usize) -> (Vec<Vec3>, Vec<Vec3>, Vec<Vec3>) {
@@ -244,7 +356,7 @@ mod tests {
     #[test]
     fn the_screen_passes_only_a_finite_state_inside_the_box() {
         let (min, max) = (Vec3::zeros(), Vec3::repeat(1.0));
-        let s = |sum: f64, lo: f64, hi: f64| DriftScreen { sum, lo: Vec3::repeat(lo), hi: Vec3::repeat(hi) };
+        let s = |sum: f64, lo: f64, hi: f64| DriftScreen { sum, lo: Vec3::repeat(lo), hi: Vec3::repeat(hi), moved2: 0.0 };
         assert!(s(3.0, 0.0, 1.0).clean(&min, &max));
         assert!(!s(f64::NAN, 0.1, 0.9).clean(&min, &max));
         assert!(!s(f64::INFINITY, 0.1, 0.9).clean(&min, &max));
