@@ -271,7 +271,7 @@ pub fn cylinder_forces<L: ContactLaw, R: RollingLaw>(
                 f.normal,
                 f.stiffness,
             );
-            let mt = wall_rolling_torque(rolling, p, i, rolling_in, dt_hist, &mut hist.roll, s);
+            let mt = wall_rolling_torque(rolling, (p.inertia[i], p.mass[i]), rolling_in, dt_hist, &mut hist.roll, s);
             p.torque[i] += mt;
             load.torque -= mt;
         }

@@ -25,6 +25,10 @@ use crate::periodic::Periodic;
 /// pairs per step; 0.25 r keeps a packed bed at about 3 listed pairs per particle.
 pub const SKIN_FRACTION: f64 = 0.25;
 
+/// Particles (in cell order) whose pairs one task of a rebuild on the
+/// pool searches.
+const SEARCH_CHUNK: usize = 2048;
+
 /// One listed pair (a < b) and its history.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ListedPair {
@@ -205,21 +209,45 @@ impl NeighbourList {
         self.pairs.clear();
         self.roll.clear();
         let (pairs, roll, carry) = (&mut self.pairs, &mut self.roll, &self.carry);
-        let keep_roll = self.rolling_history;
-        let per = self.periodic;
-        self.cells.for_each_near_periodic(self.skin, &per, |a, b| {
-            let old = carry.lookup(a, b);
-            let (xi, r) = old.unwrap_or((Vec3::zeros(), Vec3::zeros()));
-            pairs.push(ListedPair {
-                a: a as u32,
-                b: b as u32,
-                xi,
-                touching: old.is_some(),
-            });
-            if keep_roll {
-                roll.push(r);
+        let (keep_roll, per, skin, cells) = (self.rolling_history, self.periodic, self.skin, &self.cells);
+        // the pairs found from the particles at `range` of the cell order,
+        // with the histories they carry over
+        let search = |range: std::ops::Range<usize>, pairs: &mut Vec<ListedPair>, roll: &mut Vec<Vec3>| {
+            cells.for_each_near_in(range, skin, &per, |a, b| {
+                let old = carry.lookup(a, b);
+                let (xi, r) = old.unwrap_or((Vec3::zeros(), Vec3::zeros()));
+                pairs.push(ListedPair {
+                    a: a as u32,
+                    b: b as u32,
+                    xi,
+                    touching: old.is_some(),
+                });
+                if keep_roll {
+                    roll.push(r);
+                }
+            })
+        };
+        let n = cells.binned();
+        if rayon::current_num_threads() > 1 && n >= 2 * SEARCH_CHUNK {
+            // on the pool, by ranges of the cell order whose lists are then
+            // joined in order: the list of one pass, so runs do not depend
+            // on the thread count
+            use rayon::prelude::*;
+            let parts: Vec<(Vec<ListedPair>, Vec<Vec3>)> = (0..n.div_ceil(SEARCH_CHUNK))
+                .into_par_iter()
+                .map(|k| {
+                    let (mut p, mut r) = (Vec::new(), Vec::new());
+                    search(k * SEARCH_CHUNK..((k + 1) * SEARCH_CHUNK).min(n), &mut p, &mut r);
+                    (p, r)
+                })
+                .collect();
+            for (p, r) in parts {
+                pairs.extend_from_slice(&p);
+                roll.extend_from_slice(&r);
             }
-        });
+        } else {
+            search(0..n, pairs, roll);
+        }
         self.x_ref.copy_from_slice(pos);
         self.built = true;
         self.builds += 1;
@@ -321,5 +349,42 @@ mod tests {
         assert!(l.update(&moved, &r));
         let c: Vec<_> = l.contacts().collect();
         assert_eq!(c, vec![(1, 2, Vec3::new(0.0, 1e-6, 0.0))]);
+    }
+
+    /// A rebuild on the pool (ranges searched on two threads, then joined)
+    /// lists the same pairs in the same order, with the same histories, as
+    /// one pass.
+    #[test]
+    fn a_rebuild_on_two_threads_lists_what_one_thread_lists() {
+        // 24 × 24 × 16 spheres of r = 1 on a jittered lattice of pitch 2.1
+        let mut state = 7u64;
+        let mut jitter = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.2
+        };
+        let pos: Vec<Vec3> = (0..24 * 24 * 16)
+            .map(|k| Vec3::new((k % 24) as f64, ((k / 24) % 24) as f64, (k / 576) as f64) * 2.1 + Vec3::repeat(1.5 + jitter()))
+            .collect();
+        let n = pos.len();
+        assert!(n >= 2 * SEARCH_CHUNK);
+        let r = vec![1.0; n];
+        let build = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut l = NeighbourList::new(Vec3::zeros(), Vec3::repeat(60.0), 1.0, n).unwrap();
+                l.update(&pos, &r);
+                // some touching pairs with a history to carry over
+                for (k, p) in l.pairs_mut().iter_mut().enumerate() {
+                    p.touching = k % 3 == 0;
+                    p.xi = if p.touching { Vec3::new(k as f64, 0.0, 1.0) } else { Vec3::zeros() };
+                }
+                let moved: Vec<Vec3> = pos.iter().map(|x| x + Vec3::new(0.0, 0.0, 0.2)).collect();
+                assert!(l.update(&moved, &r));
+                l.pairs.clone()
+            })
+        };
+        let one = build(1);
+        assert!(one.len() > n && one.iter().any(|p| p.touching));
+        assert!(one == build(2), "the list on 2 threads differs from 1");
     }
 }

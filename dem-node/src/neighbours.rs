@@ -184,7 +184,24 @@ impl CellGrid {
     /// [`CellGrid::for_each_near`] with the cells wrapping around along the
     /// periodic axes of `per` and distances by minimum image (those axes
     /// need at least 3 cells, see [`CellGrid::dims`]).
-    pub fn for_each_near_periodic<F>(&self, skin: f64, per: &Periodic, mut f: F)
+    pub fn for_each_near_periodic<F>(&self, skin: f64, per: &Periodic, f: F)
+    where
+        F: FnMut(usize, usize),
+    {
+        self.for_each_near_in(0..self.sorted.len(), skin, per, f)
+    }
+
+    /// Number of binned particles (the positions in cell order that
+    /// [`CellGrid::for_each_near_in`] ranges over).
+    pub fn binned(&self) -> usize {
+        self.sorted.len()
+    }
+
+    /// [`CellGrid::for_each_near_periodic`] for the pairs found from the
+    /// particles at positions `range` of the cell order only: the ranges of
+    /// a partition of `0..binned()`, taken in order, give the pairs of one
+    /// call in the same order (so they can be searched on several threads).
+    pub fn for_each_near_in<F>(&self, range: std::ops::Range<usize>, skin: f64, per: &Periodic, mut f: F)
     where
         F: FnMut(usize, usize),
     {
@@ -202,7 +219,7 @@ impl CellGrid {
                 f(i.min(j) as usize, i.max(j) as usize);
             }
         };
-        for p in 0..sorted.len() {
+        for p in range {
             let c = self.cell_of[sorted[p] as usize] as usize;
             // same cell: only the particles after p
             let end = (self.start[c] + self.count[c]) as usize;

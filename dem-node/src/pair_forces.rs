@@ -40,7 +40,7 @@ use crate::stats::ContactTally;
 use one_pair::{finish, gather, touches, View};
 use partition::{AddShare, Direct, Partition, Share, SharedSinks};
 use rayon::prelude::*;
-use segments::{deferred, merge, segment, Segment};
+use segments::{deferred, segment, Segment};
 
 mod one_pair;
 mod partition;
@@ -175,7 +175,7 @@ pub fn pair_forces<L: ContactLaw + Sync, R: RollingLaw + Sync>(
                         k.add_b(&o);
                     })
                 };
-                merge(tally, &t);
+                tally.merge(&t);
             }
         });
     }

@@ -195,9 +195,9 @@ impl Dem {
             coupling::locate(g, &self.p.pos, &mut self.pcell);
         }
         // outlets may have removed spheres: every per-particle array, the
-        // prediction and the started sums included, kept its entries in
+        // prediction and any started sums included, kept its entries in
         // order (`resize.rs`), and the list is then rebuilt
-        self.compute_forces(dt, Some(screen.moved2));
+        self.compute_forces(dt, screen.drift);
         self.kick(0.5 * dt, fluid);
         self.time += dt;
         self.steps += 1;
@@ -311,9 +311,9 @@ impl Dem {
     /// tangential histories advance by the slip over `dt_hist` (0 for the
     /// initial evaluation).
     ///
-    /// `drifted`: after the step's first pass (`solver/kick.rs`), the largest
-    /// squared displacement since the list's build it measured; that pass
-    /// also started the sums. `None`: this evaluation does both itself.
+    /// `drifted`: where the step's first pass (`solver/kick.rs`, on the
+    /// pool) started the sums, the largest squared displacement since the
+    /// list's build it measured. `None`: this evaluation does both itself.
     fn compute_forces(&mut self, dt_hist: f64, drifted: Option<f64>) {
         let rebuilt = match drifted {
             Some(moved2) => self.list.due_after(moved2),

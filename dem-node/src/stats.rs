@@ -48,6 +48,16 @@ impl ContactTally {
         self.max_ratio = self.max_ratio.max(ratio);
         self.sum_ratio += ratio;
     }
+
+    /// Add the tally `c` of a part of the loop (a segment of the pair list,
+    /// a chunk of the wall list): part by part in order for any thread
+    /// count, so that the float sum is the same.
+    pub fn merge(&mut self, c: &ContactTally) {
+        self.pairs += c.pairs;
+        self.walls += c.walls;
+        self.max_ratio = self.max_ratio.max(c.max_ratio);
+        self.sum_ratio += c.sum_ratio;
+    }
 }
 
 impl Stats {

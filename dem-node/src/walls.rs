@@ -6,12 +6,12 @@
 //! a floor) the particle × wall loop is cheaper than any search. Each
 //! (particle, wall) pair owns one history slot, reset to zero when not touching.
 
-use crate::contact::damping::Dampers;
-use crate::contact::rolling::{RollingInput, RollingLaw};
-use crate::contact::ContactLaw;
 use crate::params::{PlaneWall, Vec3};
-use crate::particles::Particles;
-use crate::stats::ContactTally;
+
+mod forces;
+
+pub use forces::add_wall_forces;
+pub(crate) use forces::wall_rolling_torque;
 
 /// Near (particle, wall) pairs and the tangential history of every pair, slot
 /// `i * n_walls + w`.
@@ -163,77 +163,13 @@ fn retain_slots<T>(v: &mut Vec<T>, keep: impl Fn(usize) -> bool) {
     });
 }
 
-/// Add the wall contact forces and torques of the listed near pairs (see
-/// [`WallHistory::rebuild`]) to `p.force` and `p.torque`, and their dampers'
-/// share and rates to `dampers`. The tangential history and damper see the
-/// contact-point velocity v − ℓ ω × n of the particle's current (half-step)
-/// velocities, the history advancing by it times `dt_hist` (0: evaluate only);
-/// the normal damper sees the normal part of `dampers.vel` (the solver's
-/// end-of-step prediction). The wall does not move: only the sphere's
-/// compliances 1/m and ℓ²/I and its own rate bounds enter the implicit dampers
-/// ([`crate::contact::damping`]).
-///
-/// A sphere of radius r with centre at signed distance d from the plane overlaps
-/// it by δ = r − d when δ > 0; the normal is the wall normal. The contact point
-/// is taken at x − ℓ n with the lever arm ℓ = r − δ/2, as for particle pairs.
-#[allow(clippy::too_many_arguments)]
-#[inline(never)]
-pub fn add_wall_forces<L: ContactLaw, R: RollingLaw>(
-    walls: &[PlaneWall],
-    c: &L,
-    rolling: &R,
-    p: &mut Particles,
-    dampers: &mut Dampers,
-    hist: &mut WallHistory,
-    dt_hist: f64,
-    tally: &mut ContactTally,
-) {
-    let nw = walls.len();
-    for &(i, w) in &hist.near {
-        let (i, w) = (i as usize, w as usize);
-        let wall = &walls[w];
-        let (x, r) = (p.pos[i], p.radius[i]);
-        let delta = r - wall.distance(&x);
-        let s = i * nw + w;
-        let mut reach = 0.0;
-        if L::COHESIVE && hist.touching[s] {
-            reach = c.reach(r);
-        }
-        if delta <= -reach {
-            hist.xi[s] = Vec3::zeros();
-            hist.touching[s] = false;
-            if R::HISTORY {
-                hist.roll[s] = Vec3::zeros();
-            }
-            continue;
-        }
-        hist.touching[s] = true;
-        let slot = &mut hist.xi[s];
-        let n = wall.normal;
-        let arm = r - 0.5 * delta;
-        let u = p.vel[i] - p.omega[i].cross(&n) * arm;
-        let vn = dampers.vel[i].dot(&n);
-        let inv_m = 1.0 / p.mass[i];
-        let compliance = [inv_m, inv_m + arm * arm / p.inertia[i]];
-        let ctx = dampers.context(compliance, dampers.rates.body(i));
-        let f = c.force(delta, r, p.mass[i], &n, vn, &u, dt_hist, &ctx, slot);
-        p.force[i] += f.force;
-        p.torque[i] -= n.cross(&f.tangential) * arm;
-        if R::ACTIVE {
-            let rolling_in = (p.omega[i], n, r, f.normal, f.stiffness);
-            let mt = wall_rolling_torque(rolling, p, i, rolling_in, dt_hist, &mut hist.roll, s);
-            p.torque[i] += mt;
-        }
-        dampers.force[i] += f.damping;
-        dampers.rates.add(i, f.rates);
-        tally.add_wall(delta / r);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::damping::Dampers;
     use crate::contact::hertz_mindlin::HmCoeffs;
+    use crate::particles::Particles;
+    use crate::stats::ContactTally;
     use crate::contact::rolling::NoRolling;
     use crate::params::{ContactPair, EffectiveModuli, Material};
 
@@ -300,35 +236,4 @@ mod tests {
         let expect = (-Vec3::z() * (1e-3 - 0.5e-5)).cross(&ft);
         assert!((p.torque[0] - expect).norm() < 1e-15 * expect.norm());
     }
-}
-
-/// Rolling torque on particle `i` at a wall contact (plane or cylinder):
-/// `c` = (spin relative to the wall, unit normal, rolling radius = the
-/// particle's radius, normal force, secant normal stiffness), the rolling
-/// inertia that of the sphere about the contact point, I + m r² (the wall
-/// does not turn with it); advances the rolling history `roll[s]` (the
-/// history slots of a [`WallHistory`]) when the law keeps one.
-#[inline(always)]
-pub(crate) fn wall_rolling_torque<R: RollingLaw>(
-    rolling: &R,
-    p: &Particles,
-    i: usize,
-    c: (Vec3, Vec3, f64, f64, f64),
-    dt_hist: f64,
-    roll: &mut [Vec3],
-    s: usize,
-) -> Vec3 {
-    let (omega_rel, n, r, f_n, k_n) = c;
-    let input = RollingInput {
-        omega_rel,
-        n,
-        r_roll: r,
-        f_n,
-        k_n,
-        inertia: p.inertia[i] + p.mass[i] * r * r,
-        dt_hist,
-    };
-    let mut none = Vec3::zeros();
-    let m_hist = if R::HISTORY { &mut roll[s] } else { &mut none };
-    rolling.torque(&input, m_hist)
 }

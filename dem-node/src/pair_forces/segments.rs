@@ -86,19 +86,10 @@ fn split<K: AddShare>(m: u8, o: PairOut, kept: &mut Vec<Share>, sink: &mut K) {
 /// then list, order.
 pub(super) fn deferred<K: AddShare>(segs: &[(Vec<Share>, ContactTally)], tally: &mut ContactTally, sink: &mut K) {
     for (kept, t) in segs {
-        merge(tally, t);
+        tally.merge(t);
         for share in kept {
             // SAFETY: no segment runs any more
             unsafe { sink.add(share) }
         }
     }
-}
-
-/// The tally of a segment added to the total: segment by segment in list
-/// order for any thread count (so that the float sum is the same).
-pub(super) fn merge(total: &mut ContactTally, c: &ContactTally) {
-    total.pairs += c.pairs;
-    total.walls += c.walls;
-    total.max_ratio = total.max_ratio.max(c.max_ratio);
-    total.sum_ratio += c.sum_ratio;
 }

@@ -4,12 +4,13 @@
 //! instead of four (kick and drift, finiteness, domain, prediction): in a
 //! settled bed of 11 109 spheres those passes cost 4 % of the step's
 //! instructions (cachegrind), and each reads arrays the force loop then
-//! reads again. The pass also starts the next force evaluation's sums
-//! (gravity, zero torque, damper force and rates) and measures the largest
-//! displacement since the neighbour list was built, work that ran as two more
-//! sequential passes before the forces: on two threads they were the serial
-//! part, and fused here (on the pool) a settled dem-settle bed ran 200 steps
-//! about 12 % faster (minimum of 30 alternating runs), one thread unchanged.
+//! reads again. On the pool the pass also starts the next force
+//! evaluation's sums (gravity, zero torque, damper force and rates) and
+//! measures the largest displacement since the neighbour list was built,
+//! two more passes that otherwise run alone before the forces: there they
+//! were the serial part, and fused, two threads ran 200 steps of a settled
+//! dem-settle bed about 12 % faster (minimum of 30 alternating runs). One
+//! thread keeps them separate (see [`Dem::kick_drift`]).
 //!
 //! The screen: the sum of every position, velocity and spin component is
 //! finite only if each one is (a NaN or ±∞ survives the sum; a finite sum
@@ -27,6 +28,7 @@ use super::Dem;
 use crate::coupling::{GasFrozen, OUTSIDE};
 use crate::drag;
 use crate::params::{FluidProps, Vec3};
+use crate::periodic::Periodic;
 use rayon::prelude::*;
 
 /// What the first pass saw of the state after the drift.
@@ -36,19 +38,23 @@ pub(super) struct DriftScreen {
     sum: f64,
     lo: Vec3,
     hi: Vec3,
-    /// the largest squared displacement since the neighbour list was built
-    /// (minimum image; infinite when the list must be rebuilt anyway)
-    pub(super) moved2: f64,
+    /// when the pass started the next sums: the largest squared
+    /// displacement since the neighbour list was built (minimum image;
+    /// infinite when the list must be rebuilt anyway)
+    pub(super) drift: Option<f64>,
 }
 
 impl DriftScreen {
     fn empty() -> Self {
-        Self { sum: 0.0, lo: Vec3::repeat(f64::INFINITY), hi: Vec3::repeat(f64::NEG_INFINITY), moved2: 0.0 }
+        Self { sum: 0.0, lo: Vec3::repeat(f64::INFINITY), hi: Vec3::repeat(f64::NEG_INFINITY), drift: None }
     }
 
     fn join(a: Self, b: Self) -> Self {
-        let moved2 = crate::contact::larger(a.moved2, b.moved2);
-        Self { sum: a.sum + b.sum, lo: a.lo.inf(&b.lo), hi: a.hi.sup(&b.hi), moved2 }
+        let drift = match (a.drift, b.drift) {
+            (Some(x), Some(y)) => Some(crate::contact::larger(x, y)),
+            (x, y) => x.or(y),
+        };
+        Self { sum: a.sum + b.sum, lo: a.lo.inf(&b.lo), hi: a.hi.sup(&b.hi), drift }
     }
 
     /// True when the full state check is certain to pass.
@@ -135,43 +141,19 @@ impl Dem {
         let per = *self.list.periodic();
         let x_ref = Some(&self.list.x_ref[..]).filter(|x| x.len() == n && self.list.built);
         let p = &mut self.p;
-        let (inv_m, inv_i, mass) = (&self.inv_mass[..n], &self.inv_inertia[..n], &p.mass[..n]);
-        let one = |o: usize, c: Chunk| {
-            let m = c.pos.len();
-            let Chunk { pos, vel, omega, dvel, force, torque, dforce, rates } = c;
-            let (vel, omega, dvel) = (&mut vel[..m], &mut omega[..m], &mut dvel[..m]);
-            let (force, torque, dforce, rates) = (&mut force[..m], &mut torque[..m], &mut dforce[..m], &mut rates[..m]);
-            let (inv_m, inv_i, mass) = (&inv_m[o..o + m], &inv_i[o..o + m], &mass[o..o + m]);
-            let (mut sum, mut lo, mut hi) = (0.0, [f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-            for i in 0..m {
-                let v = if kick_here { vel[i] + force[i] * inv_m[i] * h } else { vel[i] };
-                vel[i] = v;
-                omega[i] += torque[i] * (inv_i[i] * h);
-                pos[i] += v * dt;
-                let f = force[i] - dforce[i];
-                dvel[i] = v + f * (inv_m[i] * half_dt);
-                force[i] = g * mass[i];
-                torque[i] = Vec3::zeros();
-                dforce[i] = Vec3::zeros();
-                rates[i] = [0.0; 2];
-                let (x, w) = (pos[i], omega[i]);
-                sum += (x.x + x.y + x.z) + (v.x + v.y + v.z) + (w.x + w.y + w.z);
-                for a in 0..3 {
-                    lo[a] = lo[a].min(x[a]);
-                    hi[a] = hi[a].max(x[a]);
-                }
-            }
-            let moved2 = match x_ref {
-                Some(x_ref) => {
-                    let x_ref = &x_ref[o..o + m];
-                    // a NaN here goes unseen by the compare, but the
-                    // screen's sum then sends the step to the full check
-                    (0..m).map(|i| per.image(pos[i] - x_ref[i]).norm_squared()).fold(0.0, crate::contact::larger)
-                }
-                None => f64::INFINITY,
-            };
-            DriftScreen { sum, lo: Vec3::from(lo), hi: Vec3::from(hi), moved2 }
+        let pass = Pass {
+            kick_here,
+            h,
+            dt,
+            half_dt,
+            g,
+            per,
+            x_ref,
+            inv_m: &self.inv_mass[..n],
+            inv_i: &self.inv_inertia[..n],
+            mass: &p.mass[..n],
         };
+        let par = parallel(n);
         let chunks = Chunk::split(
             &mut p.pos,
             &mut p.vel,
@@ -181,19 +163,82 @@ impl Dem {
             &mut p.torque,
             &mut self.dampers.force,
             &mut self.dampers.rates.next,
-            if parallel(n) { CHUNK } else { n.max(1) },
+            if par { CHUNK } else { n.max(1) },
         );
-        if chunks.len() > 1 {
+        if par {
             // each particle's arithmetic is the same on any thread; only the
             // screen's sum is taken in another order, and it is a test only
             chunks
                 .into_par_iter()
                 .enumerate()
-                .map(|(k, c)| one(k * CHUNK, c))
+                .map(|(k, c)| pass.run::<true>(k * CHUNK, c))
                 .reduce(DriftScreen::empty, DriftScreen::join)
         } else {
-            chunks.into_iter().map(|c| one(0, c)).fold(DriftScreen::empty(), DriftScreen::join)
+            // on one thread the sums and the drift are left to their own
+            // passes (`Dem::compute_forces`): fused here they made the sparse
+            // start of dem-settle 5–9 % slower (3 000 steps, minimum and
+            // geometric mean of 12–16 alternating runs), the settled bed no faster
+            chunks.into_iter().map(|c| pass.run::<false>(0, c)).fold(DriftScreen::empty(), DriftScreen::join)
         }
+    }
+}
+
+/// What the first pass reads besides the arrays it writes ([`Chunk`]).
+struct Pass<'a> {
+    kick_here: bool,
+    h: f64,
+    dt: f64,
+    half_dt: f64,
+    g: Vec3,
+    per: Periodic,
+    /// the list's reference positions (None: it is rebuilt anyway)
+    x_ref: Option<&'a [Vec3]>,
+    inv_m: &'a [f64],
+    inv_i: &'a [f64],
+    mass: &'a [f64],
+}
+
+impl Pass<'_> {
+    /// The first pass over the particles o … o + len of chunk `c`; with
+    /// `START` also the start of the sums and the drift since the build.
+    fn run<const START: bool>(&self, o: usize, c: Chunk) -> DriftScreen {
+        let m = c.pos.len();
+        let Chunk { pos, vel, omega, dvel, force, torque, dforce, rates } = c;
+        let (vel, omega, dvel) = (&mut vel[..m], &mut omega[..m], &mut dvel[..m]);
+        let (force, torque, dforce, rates) = (&mut force[..m], &mut torque[..m], &mut dforce[..m], &mut rates[..m]);
+        let (inv_m, inv_i, mass) = (&self.inv_m[o..o + m], &self.inv_i[o..o + m], &self.mass[o..o + m]);
+        let (h, dt, half_dt, g) = (self.h, self.dt, self.half_dt, self.g);
+        let (mut sum, mut lo, mut hi) = (0.0, [f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for i in 0..m {
+            let v = if self.kick_here { vel[i] + force[i] * inv_m[i] * h } else { vel[i] };
+            vel[i] = v;
+            omega[i] += torque[i] * (inv_i[i] * h);
+            pos[i] += v * dt;
+            let f = force[i] - dforce[i];
+            dvel[i] = v + f * (inv_m[i] * half_dt);
+            if START {
+                force[i] = g * mass[i];
+                torque[i] = Vec3::zeros();
+                dforce[i] = Vec3::zeros();
+                rates[i] = [0.0; 2];
+            }
+            let (x, w) = (pos[i], omega[i]);
+            sum += (x.x + x.y + x.z) + (v.x + v.y + v.z) + (w.x + w.y + w.z);
+            for a in 0..3 {
+                lo[a] = lo[a].min(x[a]);
+                hi[a] = hi[a].max(x[a]);
+            }
+        }
+        let drift = START.then(|| match self.x_ref {
+            Some(x_ref) => {
+                let x_ref = &x_ref[o..o + m];
+                // a NaN here goes unseen by the compare, but the screen's
+                // sum then sends the step to the full check
+                (0..m).map(|i| self.per.image(pos[i] - x_ref[i]).norm_squared()).fold(0.0, crate::contact::larger)
+            }
+            None => f64::INFINITY,
+        });
+        DriftScreen { sum, lo: Vec3::from(lo), hi: Vec3::from(hi), drift }
     }
 }
 
@@ -298,53 +343,72 @@ mod tests {
         assert_eq!(a.dampers.vel, b.dampers.vel);
     }
 
-    /// The first pass leaves the sums of the next evaluation started
-    /// (gravity, zero torque and damper terms) and measures the drift since
-    /// the list's build as `NeighbourList::due` would.
+    /// On the pool the first pass leaves the sums of the next evaluation
+    /// started (gravity, zero torque and damper terms) and measures the
+    /// drift since the list's build as `NeighbourList::due` would; on one
+    /// thread it leaves both to their own passes.
     #[test]
-    fn the_first_pass_starts_the_sums_and_measures_the_drift() {
-        let mut a = small();
-        for _ in 0..3 {
-            a.step(None).unwrap();
+    fn on_the_pool_the_first_pass_starts_the_sums_and_measures_the_drift() {
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut a = lattice(1.995e-3);
+                for _ in 0..3 {
+                    a.step(None).unwrap();
+                }
+                let before = (a.p.force.clone(), a.p.torque.clone(), a.dampers.force.clone());
+                assert!(before.1.iter().any(|t| t.norm() > 0.0) && before.2.iter().any(|f| f.norm() > 0.0));
+                let screen = a.kick_drift(0.5e-5, None, 1e-5);
+                if threads == 1 {
+                    assert_eq!(screen.drift, None);
+                    assert!(before == (a.p.force.clone(), a.p.torque.clone(), a.dampers.force.clone()));
+                    return;
+                }
+                let g = a.params.gravity;
+                for i in 0..a.p.len() {
+                    assert_eq!(a.p.force[i], g * a.p.mass[i]);
+                    let started = (a.p.torque[i], a.dampers.force[i], a.dampers.rates.next[i]);
+                    assert_eq!(started, (Vec3::zeros(), Vec3::zeros(), [0.0; 2]));
+                }
+                let moved2 = (0..a.p.len()).map(|i| (a.p.pos[i] - a.list.x_ref[i]).norm_squared()).fold(0.0, f64::max);
+                assert!(moved2 > 0.0);
+                assert_eq!(screen.drift, Some(moved2));
+                assert_eq!(a.list.due_after(moved2), a.list.due(&a.p.pos));
+                // past half the skin it is due, as by `due`
+                let far = a.list.skin();
+                a.p.pos[1].x += far;
+                assert!(a.list.due(&a.p.pos) && a.list.due_after(far * far));
+                assert!(a.list.due_after(f64::NAN) && a.list.due_after(f64::INFINITY));
+            });
         }
-        assert!(a.p.torque.iter().any(|t| t.norm() > 0.0) && a.dampers.force.iter().any(|f| f.norm() > 0.0));
-        let screen = a.kick_drift(0.5e-5, None, 1e-5);
-        let g = a.params.gravity;
-        for i in 0..a.p.len() {
-            assert_eq!(a.p.force[i], g * a.p.mass[i]);
-            assert_eq!((a.p.torque[i], a.dampers.force[i], a.dampers.rates.next[i]), (Vec3::zeros(), Vec3::zeros(), [0.0; 2]));
-        }
-        let moved2 = (0..a.p.len()).map(|i| (a.p.pos[i] - a.list.x_ref[i]).norm_squared()).fold(0.0, f64::max);
-        assert!(moved2 > 0.0);
-        assert_eq!(screen.moved2, moved2);
-        assert_eq!(a.list.due_after(moved2), a.list.due(&a.p.pos));
-        // past half the skin it is due, as by `due`
-        let far = a.list.skin();
-        a.p.pos[1].x += far;
-        assert!(a.list.due(&a.p.pos) && a.list.due_after(far * far));
-        assert!(a.list.due_after(f64::NAN) && a.list.due_after(f64::INFINITY));
     }
 
     /// A lattice of spheres with random-ish velocities, enough for the
     /// parallel kicks (≥ 4 chunks), 20 steps on a pool of `threads`.
     fn lattice_on(threads: usize) -> (Vec<Vec3>, Vec<Vec3>, Vec<Vec3>) {
-        let side = 21;
-        let mut p = Particles::new();
-        for k in 0..side * side * 20 {
-            let (i, j, l) = (k % side, (k / side) % side, k / (side * side));
-            let x = Vec3::new(i as f64, j as f64, l as f64) * 2.1e-3 + Vec3::repeat(1.5e-3);
-            let v = Vec3::new(((k * 7) % 13) as f64 - 6.0, ((k * 5) % 11) as f64 - 5.0, -1.0) * 0.01;
-            p.push(x, v, 1e-3, 2500.0);
-        }
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
-            let mut d = Dem::new(params(0.06), p, None).unwrap();
+            let mut d = lattice(2.1e-3);
             assert!(super::parallel(d.p.len()) == (threads > 1));
             for _ in 0..20 {
                 d.step(None).unwrap();
             }
             (d.p.pos.clone(), d.p.vel.clone(), d.dampers.vel.clone())
         })
+    }
+
+    /// 21 × 21 × 20 spheres of r = 1 mm on a lattice of `pitch` [m]
+    /// (below 2 mm: pressed together), with random-ish velocities.
+    fn lattice(pitch: f64) -> Dem {
+        let side = 21;
+        let mut p = Particles::new();
+        for k in 0..side * side * 20 {
+            let (i, j, l) = (k % side, (k / side) % side, k / (side * side));
+            let x = Vec3::new(i as f64, j as f64, l as f64) * pitch + Vec3::repeat(1.5e-3);
+            let v = Vec3::new(((k * 7) % 13) as f64 - 6.0, ((k * 5) % 11) as f64 - 5.0, -1.0) * 0.01;
+            p.push(x, v, 1e-3, 2500.0);
+        }
+        Dem::new(params(0.06), p, None).unwrap()
     }
 
     #[test]
@@ -356,7 +420,7 @@ mod tests {
     #[test]
     fn the_screen_passes_only_a_finite_state_inside_the_box() {
         let (min, max) = (Vec3::zeros(), Vec3::repeat(1.0));
-        let s = |sum: f64, lo: f64, hi: f64| DriftScreen { sum, lo: Vec3::repeat(lo), hi: Vec3::repeat(hi), moved2: 0.0 };
+        let s = |sum: f64, lo: f64, hi: f64| DriftScreen { sum, lo: Vec3::repeat(lo), hi: Vec3::repeat(hi), drift: None };
         assert!(s(3.0, 0.0, 1.0).clean(&min, &max));
         assert!(!s(f64::NAN, 0.1, 0.9).clean(&min, &max));
         assert!(!s(f64::INFINITY, 0.1, 0.9).clean(&min, &max));
