@@ -25,11 +25,13 @@
 //! arithmetic is unchanged, so results do not depend on the thread count.
 
 use super::Dem;
+use pass::{Chunk, Pass};
 use crate::coupling::{GasFrozen, OUTSIDE};
 use crate::drag;
 use crate::params::{FluidProps, Vec3};
-use crate::periodic::Periodic;
 use rayon::prelude::*;
+
+mod pass;
 
 /// What the first pass saw of the state after the drift.
 #[derive(Debug, Clone, Copy)]
@@ -154,17 +156,17 @@ impl Dem {
             mass: &p.mass[..n],
         };
         let par = parallel(n);
-        let chunks = Chunk::split(
-            &mut p.pos,
-            &mut p.vel,
-            &mut p.omega,
-            &mut self.dampers.vel,
-            &mut p.force,
-            &mut p.torque,
-            &mut self.dampers.force,
-            &mut self.dampers.rates.next,
-            if par { CHUNK } else { n.max(1) },
-        );
+        let all = Chunk {
+            pos: &mut p.pos,
+            vel: &mut p.vel,
+            omega: &mut p.omega,
+            dvel: &mut self.dampers.vel,
+            force: &mut p.force,
+            torque: &mut p.torque,
+            dforce: &mut self.dampers.force,
+            rates: &mut self.dampers.rates.next,
+        };
+        let chunks = all.split(if par { CHUNK } else { n.max(1) });
         if par {
             // each particle's arithmetic is the same on any thread; only the
             // screen's sum is taken in another order, and it is a test only
@@ -180,116 +182,6 @@ impl Dem {
             // geometric mean of 12–16 alternating runs), the settled bed no faster
             chunks.into_iter().map(|c| pass.run::<false>(0, c)).fold(DriftScreen::empty(), DriftScreen::join)
         }
-    }
-}
-
-/// What the first pass reads besides the arrays it writes ([`Chunk`]).
-struct Pass<'a> {
-    kick_here: bool,
-    h: f64,
-    dt: f64,
-    half_dt: f64,
-    g: Vec3,
-    per: Periodic,
-    /// the list's reference positions (None: it is rebuilt anyway)
-    x_ref: Option<&'a [Vec3]>,
-    inv_m: &'a [f64],
-    inv_i: &'a [f64],
-    mass: &'a [f64],
-}
-
-impl Pass<'_> {
-    /// The first pass over the particles o … o + len of chunk `c`; with
-    /// `START` also the start of the sums and the drift since the build.
-    fn run<const START: bool>(&self, o: usize, c: Chunk) -> DriftScreen {
-        let m = c.pos.len();
-        let Chunk { pos, vel, omega, dvel, force, torque, dforce, rates } = c;
-        let (vel, omega, dvel) = (&mut vel[..m], &mut omega[..m], &mut dvel[..m]);
-        let (force, torque, dforce, rates) = (&mut force[..m], &mut torque[..m], &mut dforce[..m], &mut rates[..m]);
-        let (inv_m, inv_i, mass) = (&self.inv_m[o..o + m], &self.inv_i[o..o + m], &self.mass[o..o + m]);
-        let (h, dt, half_dt, g) = (self.h, self.dt, self.half_dt, self.g);
-        let (mut sum, mut lo, mut hi) = (0.0, [f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-        for i in 0..m {
-            let v = if self.kick_here { vel[i] + force[i] * inv_m[i] * h } else { vel[i] };
-            vel[i] = v;
-            omega[i] += torque[i] * (inv_i[i] * h);
-            pos[i] += v * dt;
-            let f = force[i] - dforce[i];
-            dvel[i] = v + f * (inv_m[i] * half_dt);
-            if START {
-                force[i] = g * mass[i];
-                torque[i] = Vec3::zeros();
-                dforce[i] = Vec3::zeros();
-                rates[i] = [0.0; 2];
-            }
-            let (x, w) = (pos[i], omega[i]);
-            sum += (x.x + x.y + x.z) + (v.x + v.y + v.z) + (w.x + w.y + w.z);
-            for a in 0..3 {
-                lo[a] = lo[a].min(x[a]);
-                hi[a] = hi[a].max(x[a]);
-            }
-        }
-        let drift = START.then(|| match self.x_ref {
-            Some(x_ref) => {
-                let x_ref = &x_ref[o..o + m];
-                // a NaN here goes unseen by the compare, but the screen's
-                // sum then sends the step to the full check
-                (0..m).map(|i| self.per.image(pos[i] - x_ref[i]).norm_squared()).fold(0.0, crate::contact::larger)
-            }
-            None => f64::INFINITY,
-        });
-        DriftScreen { sum, lo: Vec3::from(lo), hi: Vec3::from(hi), drift }
-    }
-}
-
-/// The arrays the first pass writes, for particles o … o + len of one task.
-struct Chunk<'a> {
-    pos: &'a mut [Vec3],
-    vel: &'a mut [Vec3],
-    omega: &'a mut [Vec3],
-    dvel: &'a mut [Vec3],
-    force: &'a mut [Vec3],
-    torque: &'a mut [Vec3],
-    dforce: &'a mut [Vec3],
-    rates: &'a mut [[f64; 2]],
-}
-
-impl<'a> Chunk<'a> {
-    /// The arrays cut into chunks of `size` particles (all of one length).
-    #[allow(clippy::too_many_arguments)]
-    fn split(
-        pos: &'a mut [Vec3],
-        vel: &'a mut [Vec3],
-        omega: &'a mut [Vec3],
-        dvel: &'a mut [Vec3],
-        force: &'a mut [Vec3],
-        torque: &'a mut [Vec3],
-        dforce: &'a mut [Vec3],
-        rates: &'a mut [[f64; 2]],
-        size: usize,
-    ) -> Vec<Chunk<'a>> {
-        let n = pos.len();
-        let lens = [vel.len(), omega.len(), dvel.len(), force.len(), torque.len(), dforce.len(), rates.len()];
-        assert!(lens.iter().all(|&l| l == n), "first pass: arrays of lengths {lens:?}, not {n}");
-        pos.chunks_mut(size)
-            .zip(vel.chunks_mut(size))
-            .zip(omega.chunks_mut(size))
-            .zip(dvel.chunks_mut(size))
-            .zip(force.chunks_mut(size))
-            .zip(torque.chunks_mut(size))
-            .zip(dforce.chunks_mut(size))
-            .zip(rates.chunks_mut(size))
-            .map(|(((((((pos, vel), omega), dvel), force), torque), dforce), rates)| Chunk {
-                pos,
-                vel,
-                omega,
-                dvel,
-                force,
-                torque,
-                dforce,
-                rates,
-            })
-            .collect()
     }
 }
 
