@@ -228,3 +228,38 @@ fn walls_closing_a_periodic_axis_are_refused() {
         .to_string();
     assert!(e.contains("periodic") && e.contains("at least 3"), "{e}");
 }
+
+/// A gas of spheres streaming through periodic x and z (enough of them for
+/// the parallel first pass): two threads give the bits of one, rebuilds,
+/// wraps and contacts across the seams included. Regression guard for the
+/// displacement the pooled first pass measures before the wrap.
+#[test]
+fn a_periodic_stream_is_bit_identical_on_two_threads() {
+    let run = |threads: usize| {
+        let side = 0.1;
+        let mut p = Particles::new();
+        // 24 × 24 × 16 spheres at pitch 2.05 mm, drifting in x and z
+        for k in 0..24 * 24 * 16 {
+            let (i, j, l) = (k % 24, (k / 24) % 24, k / 576);
+            let x = Vec3::new(i as f64, j as f64, l as f64) * 2.05e-3 + Vec3::repeat(1.2e-3);
+            let v = Vec3::new(3.0 + ((k * 7) % 13) as f64 * 0.05, ((k * 5) % 11) as f64 * 0.02 - 0.1, -2.0);
+            p.push(x, v, R, 2500.0);
+        }
+        let mut prm = params(Vec::new(), Vec::new());
+        prm.domain_max = Vec3::new(24.0 * 2.05e-3, side, 16.0 * 2.05e-3);
+        prm.dt = 1e-5;
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut dem = Dem::new(prm, p, None).unwrap();
+            dem.set_periodic([true, false, true]).unwrap();
+            for _ in 0..200 {
+                dem.step(None).unwrap();
+            }
+            let (builds, _) = dem.neighbour_list_info();
+            assert!(builds > 10, "{builds} rebuilds");
+            assert!(dem.stats().n_contacts > 0);
+            dem.particles().pos.clone()
+        })
+    };
+    assert!(run(1) == run(2), "2 threads differ from 1");
+}

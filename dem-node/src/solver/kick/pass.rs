@@ -55,9 +55,20 @@ impl Pass<'_> {
         let drift = START.then(|| match self.x_ref {
             Some(x_ref) => {
                 let x_ref = &x_ref[o..o + m];
-                // a NaN here goes unseen by the compare, but the screen's
-                // sum then sends the step to the full check
-                (0..m).map(|i| self.per.image(pos[i] - x_ref[i]).norm_squared()).fold(0.0, crate::contact::larger)
+                // from the centre as the periodic wrap after this pass will
+                // leave it, so that the number is the bits `due` would see
+                // (one thread measures there); a NaN here goes unseen by the
+                // compare, but the screen's sum then sends the step to the
+                // full check
+                let per = &self.per;
+                let moved = |i: usize| {
+                    let mut x = pos[i];
+                    if per.any() {
+                        per.wrap(&mut x);
+                    }
+                    per.image(x - x_ref[i]).norm_squared()
+                };
+                (0..m).map(moved).fold(0.0, crate::contact::larger)
             }
             None => f64::INFINITY,
         });
