@@ -158,7 +158,7 @@ impl NeighbourList {
 
     /// [`NeighbourList::due`] from the largest squared displacement since
     /// the build, `moved2`, measured by the caller (minimum image, against
-    /// [`NeighbourList::x_ref`] of the current particles; infinite if it could
+    /// the reference positions `x_ref` of the current particles; infinite if it could
     /// not be).
     pub fn due_after(&self, moved2: f64) -> bool {
         // a NaN displacement rebuilds too (`!(≤)`), as in `due`

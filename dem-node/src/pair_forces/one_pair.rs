@@ -112,7 +112,9 @@ pub(super) unsafe fn gather(v: &View, pair: &ListedPair, b: &mut ContactBatch, j
     b.delta[j] = delta;
     // R* = r_a r_b / (r_a + r_b), m* = 1 / (1/m_a + 1/m_b) and the tally's
     // δ / min(r_a, r_b): the divisions are left to the batch's vector loop
-    // (`ContactBatch::evaluate`), where four cost what one costs here
+    // (`ContactBatch::evaluate`, four contacts a division); with the
+    // compare-max (`larger`) a settled bed ran 4 % fewer instructions
+    // (cachegrind), its time unchanged within the noise
     b.r_star[j] = ra * rb;
     b.r_sum[j] = ra + rb;
     ContactBatch::set(&mut b.n, j, &n);

@@ -122,10 +122,11 @@ impl Dem {
 
     /// First half kick of length `h`, the drift x ← x + dt v and the
     /// dampers' prediction v* = v + (dt/2)(F − F_damp)/m, in one pass; the
-    /// screen of the state it leaves (module doc). The same pass measures
-    /// how far the spheres have moved since the neighbour list was built and
-    /// starts the next force evaluation's sums (gravity, zero torque and
-    /// damper terms): it is the last reader of the old ones.
+    /// screen of the state it leaves (module doc). On the pool the same pass
+    /// measures how far the spheres have moved since the neighbour list was
+    /// built and starts the next force evaluation's sums (gravity, zero
+    /// torque and damper terms; it is the last reader of the old ones), and
+    /// the screen carries that displacement ([`DriftScreen::drift`]).
     pub(super) fn kick_drift(&mut self, h: f64, fluid: Option<(FluidProps, &GasFrozen)>, dt: f64) -> DriftScreen {
         let n = self.p.len();
         if fluid.is_some() {
